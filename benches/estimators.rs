@@ -18,8 +18,8 @@
 //!   (centroids, a covariance loop, `Matrix3::svd`, the determinant fix); and the
 //!   rotation kernel alone against the SVD alone, on the same matrices.
 //! - `bandwidth` (10⁵ and 10⁶ pairs): the kernel against the floor of reading the
-//!   pairs once (summing all six coordinates, 48 bytes a pair), on one thread and
-//!   with rayon.
+//!   pairs once (summing all six coordinates, 48 bytes a pair): on one thread,
+//!   plainly and with the kernel's software prefetch, and with rayon (prefetching).
 //! - `crossover`: the moment pass on one thread and on the rayon pool, around
 //!   `PARALLEL_CROSSOVER`.
 //! - `method/<name>` for every closed-form method of the registry, at 3, 32, 10³,
@@ -117,9 +117,36 @@ fn read_floor(pairs: &[PointPair]) -> [f64; 6] {
     sums
 }
 
-/// The same floor split across the rayon pool.
+/// The same floor with the software prefetch the AVX2 moment loop issues (a hint
+/// for the cache line 64 pairs ahead), where the CPU has AVX2; the plain floor
+/// elsewhere. Without the hint, a single thread reading pairs from main memory
+/// keeps too few cache misses in flight to reach the memory's bandwidth, and the
+/// plain floor is then no floor: the prefetching kernel beats it.
+fn read_floor_prefetch(pairs: &[PointPair]) -> [f64; 6] {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(simd) = pulp::x86::V3::try_new() {
+        return simd.vectorize(|| {
+            let mut sums = [0.0; 6];
+            for pair in pairs {
+                let ahead = std::ptr::from_ref(pair).wrapping_add(64);
+                simd.sse
+                    ._mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(ahead.cast::<i8>());
+                sums[0] += pair.source.x;
+                sums[1] += pair.source.y;
+                sums[2] += pair.source.z;
+                sums[3] += pair.target.x;
+                sums[4] += pair.target.y;
+                sums[5] += pair.target.z;
+            }
+            sums
+        });
+    }
+    read_floor(pairs)
+}
+
+/// The prefetching floor split across the rayon pool.
 fn read_floor_rayon(pairs: &[PointPair]) -> [f64; 6] {
-    pairs.par_chunks(16 * 1024).map(read_floor).reduce(
+    pairs.par_chunks(16 * 1024).map(read_floor_prefetch).reduce(
         || [0.0; 6],
         |a, b| {
             [
@@ -222,6 +249,11 @@ fn bandwidth(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::new("read-floor", count), &pairs, |b, pairs| {
             b.iter(|| black_box(read_floor(black_box(pairs))))
         });
+        group.bench_with_input(
+            BenchmarkId::new("read-floor-prefetch", count),
+            &pairs,
+            |b, pairs| b.iter(|| black_box(read_floor_prefetch(black_box(pairs)))),
+        );
     }
     group.finish();
 }

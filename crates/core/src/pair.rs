@@ -8,7 +8,12 @@ use crate::math::Point3;
 /// One physical point seen in two frames: `source` (the paper's robot frame R) and
 /// `target` (the world frame N). A registration finds `target_from_source` with
 /// `target ≈ target_from_source * source`.
+///
+/// The layout is fixed (`repr(C)`): six `f64`, the source's x, y, z then the
+/// target's, 48 bytes, so that a slice of pairs is one contiguous run of
+/// coordinates that the moment loops read with plain vector loads.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[repr(C)]
 pub struct PointPair {
     /// The point in the source frame (e.g. `point_in_robot`).
     pub source: Point3,

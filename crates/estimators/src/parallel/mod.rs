@@ -25,13 +25,28 @@
 //! group of `benches/estimators.rs` (see the constant for the figures).
 //!
 //! # Speed
-//! The inner loop works on pairs of `f64` laid out as the coordinates lie in memory
-//! (`[dx, dy]`, `[dz, ex]`, `[ey, ez]`), so that it compiles to about 25 SSE2
-//! instructions a pair for a rigid fit (2.1 ns a pair on the Xeon above, against
-//! 4.1 ns for [`PairMoments::accumulate`]'s scalar loop over the full moments).
+//! Each block is summed by one of two inner loops with the same bits (module
+//! `block`): on CPUs with AVX2 (detected at run time, through the safe feature
+//! tokens of the `pulp` crate that `faer` is built on) a loop on four `f64` at a
+//! time that reads each pair as two overlapping vectors, `[dx, dy, dz, ex]` and
+//! `[dz, ex, ey, ez]` (about 15 instructions a pair for a rigid fit), with a
+//! software prefetch 64 pairs ahead; elsewhere a loop on pairs of `f64` in the
+//! memory order of the coordinates (about 25 SSE2 instructions a pair). Measured
+//! on the 2-core Xeon above, sequentially: 1.8 ns a pair from cache, 2.0 ns from
+//! main memory, where the plain read of the same 48 bytes took 3.6 ns (it keeps
+//! too few cache misses in flight) and the same read with the prefetch about as
+//! long as the loop (`bandwidth` group of `benches/estimators.rs`). Without the
+//! prefetch the loop ran at 7 ns a pair from main memory.
 
 use framereg_core::{Matrix3, PairMoments, Point3, PointPair, Vector3};
 use serde::{Deserialize, Serialize};
+
+use block::Kernel;
+
+#[cfg(target_arch = "x86_64")]
+mod avx2;
+mod block;
+mod portable;
 
 /// Pairs per block: the unit of work whose sum is taken in input order. A block of
 /// pairs is 12 KiB, well inside the L1 cache.
@@ -124,8 +139,8 @@ pub fn accumulate_moments_with(
     parallelism: Parallelism,
 ) -> PairMoments {
     let (source_reference, target_reference) = default_references(pairs);
-    let references = References::new(source_reference, target_reference);
-    let sums: FullSums = reduce(pairs, weights, &references, parallelism.splits(pairs.len()));
+    let pass = Pass::new(source_reference, target_reference);
+    let sums: FullSums = reduce(pairs, weights, &pass, parallelism.splits(pairs.len()));
     sums.into_moments(source_reference, target_reference)
 }
 
@@ -242,17 +257,25 @@ pub fn accumulate_cross_moments_with(
     parallelism: Parallelism,
 ) -> CrossMoments {
     let (source_reference, target_reference) = default_references(pairs);
-    let references = References::new(source_reference, target_reference);
-    let sums: CrossSums = reduce(pairs, weights, &references, parallelism.splits(pairs.len()));
+    let pass = Pass::new(source_reference, target_reference);
+    let sums: CrossSums = reduce(pairs, weights, &pass, parallelism.splits(pairs.len()));
     sums.into_moments(source_reference, target_reference)
 }
 
-/// The reference points as plain arrays.
-struct References(PointPair);
+/// What every block of one pass shares: the reference points (as a pair) and the
+/// inner loop, chosen once for the pass.
+struct Pass {
+    references: PointPair,
+    kernel: Kernel,
+}
 
-impl References {
+impl Pass {
+    #[inline(always)]
     fn new(source: Point3, target: Point3) -> Self {
-        Self(PointPair::new(source, target))
+        Self {
+            references: PointPair::new(source, target),
+            kernel: Kernel::detect(),
+        }
     }
 }
 
@@ -270,7 +293,7 @@ fn default_references(pairs: &[PointPair]) -> (Point3, Point3) {
 /// Running sums that can be taken over a block and merged.
 trait BlockSums: Send + Sized {
     /// The sums over one block, in input order.
-    fn block(pairs: &[PointPair], weights: Option<&[f64]>, references: &References) -> Self;
+    fn block(pairs: &[PointPair], weights: Option<&[f64]>, pass: &Pass) -> Self;
     /// The sums of two adjacent ranges.
     fn merge(self, right: Self) -> Self;
 }
@@ -280,24 +303,24 @@ trait BlockSums: Send + Sized {
 fn reduce<S: BlockSums>(
     pairs: &[PointPair],
     weights: Option<&[f64]>,
-    references: &References,
+    pass: &Pass,
     parallel: bool,
 ) -> S {
     if pairs.len() <= BLOCK {
-        return S::block(pairs, weights, references);
+        return S::block(pairs, weights, pass);
     }
-    reduce_blocks(pairs, weights, references, parallel)
+    reduce_blocks(pairs, weights, pass, parallel)
 }
 
 /// [`reduce`] above one block.
 fn reduce_blocks<S: BlockSums>(
     pairs: &[PointPair],
     weights: Option<&[f64]>,
-    references: &References,
+    pass: &Pass,
     parallel: bool,
 ) -> S {
     if pairs.len() <= BLOCK {
-        return S::block(pairs, weights, references);
+        return S::block(pairs, weights, pass);
     }
     let blocks = pairs.len().div_ceil(BLOCK);
     let middle = (blocks / 2) * BLOCK;
@@ -311,214 +334,16 @@ fn reduce_blocks<S: BlockSums>(
     };
     let (left, right) = if parallel && pairs.len() >= 2 * MIN_TASK {
         rayon::join(
-            || reduce::<S>(left_pairs, left_weights, references, parallel),
-            || reduce::<S>(right_pairs, right_weights, references, parallel),
+            || reduce::<S>(left_pairs, left_weights, pass, parallel),
+            || reduce::<S>(right_pairs, right_weights, pass, parallel),
         )
     } else {
         (
-            reduce::<S>(left_pairs, left_weights, references, false),
-            reduce::<S>(right_pairs, right_weights, references, false),
+            reduce::<S>(left_pairs, left_weights, pass, false),
+            reduce::<S>(right_pairs, right_weights, pass, false),
         )
     };
     left.merge(right)
-}
-
-/// Two `f64` side by side. The inner loop is written on these, in the memory
-/// order of a pair's six coordinates, so that it maps onto 128-bit vector
-/// registers (SSE2, the x86-64 baseline) with plain loads and a few broadcasts.
-type F2 = [f64; 2];
-
-#[inline(always)]
-fn add(a: F2, b: F2) -> F2 {
-    [a[0] + b[0], a[1] + b[1]]
-}
-
-#[inline(always)]
-fn sub(a: F2, b: F2) -> F2 {
-    [a[0] - b[0], a[1] - b[1]]
-}
-
-#[inline(always)]
-fn mul(a: F2, b: F2) -> F2 {
-    [a[0] * b[0], a[1] * b[1]]
-}
-
-#[inline(always)]
-fn splat(x: f64) -> F2 {
-    [x, x]
-}
-
-#[inline(always)]
-fn swap(a: F2) -> F2 {
-    [a[1], a[0]]
-}
-
-/// The sums of one block in the packed layout, as the loop leaves them. With the
-/// offsets `a = [dx, dy]`, `b = [dz, ex]`, `c = [ey, ez]` of each pair
-/// (`d = p − p_ref`, `e = q − q_ref`) and its weight `w`, each is a weighted sum
-/// `Σ w ·` of:
-struct PackedSums {
-    /// `Σ w` (the count when unweighted).
-    w: f64,
-    /// `[dx, dy]`, `[dz, ex]`, `[ey, ez]`.
-    a: F2,
-    b: F2,
-    c: F2,
-    /// `ex [dx, dy]`, `ey [dx, dy]`, `ez [dx, dy]`, `dz [ey, ez]`, and in lane 0
-    /// `dz ex`.
-    ex_d: F2,
-    ey_d: F2,
-    ez_d: F2,
-    dz_e: F2,
-    dz_ex: F2,
-    /// `[dx², dy²]`, `[dz², ex²]` (the squared norm and the scatters).
-    aa: F2,
-    bb: F2,
-    /// The rest of the scatters: lane 0 of `dx dy`, `[dx dz, dy dz]`,
-    /// `[ex ey, ex ez]`, lane 0 of `ey ez`, `[ey², ez²]`.
-    dx_dy: F2,
-    d_dz: F2,
-    ex_e: F2,
-    ey_ez: F2,
-    cc: F2,
-}
-
-/// One pass over a block, in input order: the cross terms always, `aa` and `bb`
-/// with `NORM`, the rest of the scatters with `SCATTER`, weighted with `WEIGHTED`
-/// (then `weights` is as long as `pairs`).
-///
-/// The running sums are locals (the compiler keeps them in registers) and the
-/// arithmetic is on [`F2`] in the memory order of the coordinates, so that the
-/// loop compiles to about 25 vector instructions per pair for a rigid fit. (Not
-/// inlined: the vectoriser then packs the lanes as written, which it does not
-/// always do once the lanes are summed in the same function.)
-#[inline(never)]
-fn packed_block<const WEIGHTED: bool, const NORM: bool, const SCATTER: bool>(
-    pairs: &[PointPair],
-    weights: &[f64],
-    references: &References,
-) -> PackedSums {
-    let r = &references.0;
-    let (ra, rb, rc) = (
-        [r.source.x, r.source.y],
-        [r.source.z, r.target.x],
-        [r.target.y, r.target.z],
-    );
-    let z = [0.0; 2];
-    let (mut sa, mut sb, mut sc) = (z, z, z);
-    let (mut ex_d, mut ey_d, mut ez_d, mut dz_e, mut dz_ex) = (z, z, z, z, z);
-    let (mut aa, mut bb, mut dx_dy, mut d_dz, mut ex_e, mut ey_ez, mut cc) = (z, z, z, z, z, z, z);
-    let mut w_sum = 0.0;
-    for (index, pair) in pairs.iter().enumerate() {
-        let a = sub([pair.source.x, pair.source.y], ra);
-        let b = sub([pair.source.z, pair.target.x], rb);
-        let c = sub([pair.target.y, pair.target.z], rc);
-        let (wa, wb, wc) = if WEIGHTED {
-            let w = weights[index];
-            w_sum += w;
-            (mul(a, splat(w)), mul(b, splat(w)), mul(c, splat(w)))
-        } else {
-            (a, b, c)
-        };
-        sa = add(sa, wa);
-        sb = add(sb, wb);
-        sc = add(sc, wc);
-        ex_d = add(ex_d, mul(wa, splat(b[1])));
-        ey_d = add(ey_d, mul(wa, splat(c[0])));
-        ez_d = add(ez_d, mul(wa, splat(c[1])));
-        dz_e = add(dz_e, mul(splat(wb[0]), c));
-        dz_ex = add(dz_ex, mul(wb, swap(b)));
-        if NORM || SCATTER {
-            aa = add(aa, mul(wa, a));
-            bb = add(bb, mul(wb, b));
-        }
-        if SCATTER {
-            dx_dy = add(dx_dy, mul(wa, swap(a)));
-            d_dz = add(d_dz, mul(wa, splat(b[0])));
-            ex_e = add(ex_e, mul(wc, splat(b[1])));
-            ey_ez = add(ey_ez, mul(wc, swap(c)));
-            cc = add(cc, mul(wc, c));
-        }
-    }
-    PackedSums {
-        w: if WEIGHTED { w_sum } else { pairs.len() as f64 },
-        a: sa,
-        b: sb,
-        c: sc,
-        ex_d,
-        ey_d,
-        ez_d,
-        dz_e,
-        dz_ex,
-        aa,
-        bb,
-        dx_dy,
-        d_dz,
-        ex_e,
-        ey_ez,
-        cc,
-    }
-}
-
-/// [`packed_block`] with the right weight handling: unweighted, or the pairs cut
-/// to the weights (as `zip` would).
-#[inline(always)]
-fn packed_sums<const NORM: bool, const SCATTER: bool>(
-    pairs: &[PointPair],
-    weights: Option<&[f64]>,
-    references: &References,
-) -> PackedSums {
-    match weights {
-        None => packed_block::<false, NORM, SCATTER>(pairs, &[], references),
-        Some(weights) => {
-            let n = pairs.len().min(weights.len());
-            packed_block::<true, NORM, SCATTER>(&pairs[..n], &weights[..n], references)
-        }
-    }
-}
-
-impl PackedSums {
-    fn cross(&self) -> CrossSums {
-        CrossSums {
-            w: self.w,
-            s: [self.a[0], self.a[1], self.b[0]],
-            t: [self.b[1], self.c[0], self.c[1]],
-            ts: [
-                self.ex_d[0],
-                self.ex_d[1],
-                self.dz_ex[0],
-                self.ey_d[0],
-                self.ey_d[1],
-                self.dz_e[0],
-                self.ez_d[0],
-                self.ez_d[1],
-                self.dz_e[1],
-            ],
-            dd: self.aa[0] + self.aa[1] + self.bb[0],
-        }
-    }
-
-    fn full(&self) -> FullSums {
-        FullSums {
-            cross: self.cross(),
-            ss: [
-                self.aa[0],
-                self.dx_dy[0],
-                self.d_dz[0],
-                self.aa[1],
-                self.d_dz[1],
-                self.bb[0],
-            ],
-            tt: [
-                self.bb[1],
-                self.ex_e[0],
-                self.ex_e[1],
-                self.cc[0],
-                self.ey_ez[0],
-                self.cc[1],
-            ],
-        }
-    }
 }
 
 /// The sums of [`CrossMoments`] in plain arrays (`dd` is 0 unless the pass took
@@ -561,8 +386,10 @@ impl CrossSums {
 }
 
 impl BlockSums for CrossSums {
-    fn block(pairs: &[PointPair], weights: Option<&[f64]>, references: &References) -> Self {
-        packed_sums::<true, false>(pairs, weights, references).cross()
+    fn block(pairs: &[PointPair], weights: Option<&[f64]>, pass: &Pass) -> Self {
+        pass.kernel
+            .sums::<true, false>(pairs, weights, pass)
+            .cross()
     }
 
     fn merge(mut self, right: Self) -> Self {
@@ -577,8 +404,12 @@ impl BlockSums for CrossSums {
 struct RigidSums(CrossSums);
 
 impl BlockSums for RigidSums {
-    fn block(pairs: &[PointPair], weights: Option<&[f64]>, references: &References) -> Self {
-        Self(packed_sums::<false, false>(pairs, weights, references).cross())
+    fn block(pairs: &[PointPair], weights: Option<&[f64]>, pass: &Pass) -> Self {
+        Self(
+            pass.kernel
+                .sums::<false, false>(pairs, weights, pass)
+                .cross(),
+        )
     }
 
     fn merge(mut self, right: Self) -> Self {
@@ -595,8 +426,8 @@ pub(crate) fn accumulate_rigid_moments(
     parallelism: Parallelism,
 ) -> CrossMoments {
     let (source_reference, target_reference) = default_references(pairs);
-    let references = References::new(source_reference, target_reference);
-    let sums: RigidSums = reduce(pairs, weights, &references, parallelism.splits(pairs.len()));
+    let pass = Pass::new(source_reference, target_reference);
+    let sums: RigidSums = reduce(pairs, weights, &pass, parallelism.splits(pairs.len()));
     sums.0.into_moments(source_reference, target_reference)
 }
 
@@ -630,8 +461,8 @@ impl FullSums {
 }
 
 impl BlockSums for FullSums {
-    fn block(pairs: &[PointPair], weights: Option<&[f64]>, references: &References) -> Self {
-        packed_sums::<true, true>(pairs, weights, references).full()
+    fn block(pairs: &[PointPair], weights: Option<&[f64]>, pass: &Pass) -> Self {
+        pass.kernel.sums::<true, true>(pairs, weights, pass).full()
     }
 
     fn merge(mut self, right: Self) -> Self {
@@ -658,6 +489,47 @@ mod tests {
                 )
             })
             .collect()
+    }
+
+    /// The moments of `pairs` with the given inner loop, on one thread.
+    fn sums_with<S: BlockSums>(kernel: Kernel, pairs: &[PointPair], weights: Option<&[f64]>) -> S {
+        let (source, target) = default_references(pairs);
+        let pass = Pass {
+            references: PointPair::new(source, target),
+            kernel,
+        };
+        reduce(pairs, weights, &pass, false)
+    }
+
+    /// The AVX2 loop (where the CPU has it: elsewhere both sides are the portable
+    /// loop) gives the same bits as the portable one, weighted or not, for every
+    /// kind of sum, on data far from the origin with weights that are not powers
+    /// of two (so that `(w a) b` and `(w b) a` would round differently).
+    #[test]
+    fn every_inner_loop_gives_the_same_bits() {
+        let offset = PointPair::from_arrays([1e6, -2e6, 3e5], [-7e5, 4e6, 1e6]);
+        for count in [1, 2, 3, 31, 32, 255, 256, 257, 4099] {
+            let pairs: Vec<PointPair> = sample(count)
+                .iter()
+                .map(|pair| {
+                    PointPair::new(
+                        pair.source * 123.456 + offset.source.coords,
+                        pair.target * 654.321 + offset.target.coords,
+                    )
+                })
+                .collect();
+            let weights: Vec<f64> = (0..count).map(|i| 0.1 + (i % 13) as f64 / 7.0).collect();
+            for w in [None, Some(weights.as_slice())] {
+                let (portable, detected) = (Kernel::Portable, Kernel::detect());
+                let (s, t) = default_references(&pairs);
+                let full = |k| sums_with::<FullSums>(k, &pairs, w).into_moments(s, t);
+                let cross = |k| sums_with::<CrossSums>(k, &pairs, w).into_moments(s, t);
+                let rigid = |k| sums_with::<RigidSums>(k, &pairs, w).0.into_moments(s, t);
+                assert_eq!(full(portable), full(detected), "{count} pairs, {w:?}");
+                assert_eq!(cross(portable), cross(detected), "{count} pairs");
+                assert_eq!(rigid(portable), rigid(detected), "{count} pairs");
+            }
+        }
     }
 
     #[test]
