@@ -76,9 +76,10 @@ use framereg_core::error::{Degeneracy, Field, Frame};
 use framereg_core::geometry::{COINCIDENT_RATIO, COLLINEAR_RATIO, NEARLY_COLLINEAR_RATIO};
 use framereg_core::{
     Diagnostics, Estimator, Isometry3, Matrix3, PairMoments, Point3, Problem, ReflectionReport,
-    Registration, RegistrationError, Rotation3, ScaleModel, Translation3, TriangleGeometry,
-    UnitQuaternion, Vector3,
+    Registration, RegistrationError, ScaleModel, Translation3, TriangleGeometry, Vector3,
 };
+
+use crate::rotation::quaternion_of_rotation;
 
 /// Up to this many usable pairs, [`TripleChoice::BestConditioned`] scores every
 /// triple (O(n³)); above it, it uses the O(n) farthest-point heuristic.
@@ -545,13 +546,15 @@ impl Triangle {
     }
 }
 
-/// An isometry from an orthonormal rotation block and a translation (nalgebra's
-/// matrix-to-quaternion conversion; unit to rounding for an orthonormal block).
+/// An isometry from an orthonormal rotation block and a translation (Shepperd's
+/// matrix-to-quaternion conversion, [`quaternion_of_rotation`]; unit to rounding
+/// for an orthonormal block).
 #[inline(always)]
 pub(crate) fn isometry_from_parts(rotation: &Matrix3, translation: &Vector3) -> Isometry3 {
-    let rotation =
-        UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(*rotation));
-    Isometry3::from_parts(Translation3::from(*translation), rotation)
+    Isometry3::from_parts(
+        Translation3::from(*translation),
+        quaternion_of_rotation(rotation),
+    )
 }
 
 /// Lever arms `min(‖base‖, 2A/‖base‖)` of a triangle's three bases, in the order
