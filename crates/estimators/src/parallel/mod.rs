@@ -32,11 +32,14 @@
 //! `[dz, ex, ey, ez]` (about 15 instructions a pair for a rigid fit), with a
 //! software prefetch 64 pairs ahead; elsewhere a loop on pairs of `f64` in the
 //! memory order of the coordinates (about 25 SSE2 instructions a pair). Measured
-//! on the 2-core Xeon above, sequentially: 1.8 ns a pair from cache, 2.0 ns from
-//! main memory, where the plain read of the same 48 bytes took 3.6 ns (it keeps
-//! too few cache misses in flight) and the same read with the prefetch about as
-//! long as the loop (`bandwidth` group of `benches/estimators.rs`). Without the
-//! prefetch the loop ran at 7 ns a pair from main memory.
+//! on the 2-core Xeon of [`PARALLEL_CROSSOVER`], one thread, rigid fit: 1.8 ns a
+//! pair from cache, 2.0–2.2 ns over 10⁶ pairs (48 MB), where the plain read of the
+//! same bytes took 2.5–3.4 ns (it keeps too few cache misses in flight) and the same
+//! read with the prefetch 1.8–1.9 ns (`bandwidth` group of
+//! `benches/estimators.rs`). Without the prefetch the loop took 7 ns a pair over
+//! 10⁶ pairs. From cache the loop is bound by the two ports that add: fused
+//! multiply-adds would save about 15 % there, and are not used, so that both loops
+//! give the same bits.
 
 use framereg_core::{Matrix3, PairMoments, Point3, PointPair, Vector3};
 use serde::{Deserialize, Serialize};
