@@ -107,14 +107,20 @@ fn rotation_by_nalgebra_svd(cross_covariance: &Matrix3) -> Option<Rotation3> {
 fn read_floor(pairs: &[PointPair]) -> [f64; 6] {
     let mut sums = [0.0; 6];
     for pair in pairs {
-        sums[0] += pair.source.x;
-        sums[1] += pair.source.y;
-        sums[2] += pair.source.z;
-        sums[3] += pair.target.x;
-        sums[4] += pair.target.y;
-        sums[5] += pair.target.z;
+        add_coordinates(&mut sums, pair);
     }
     sums
+}
+
+/// Adds the six coordinates of `pair` to `sums` (what each read floor does a pair).
+#[inline(always)]
+fn add_coordinates(sums: &mut [f64; 6], pair: &PointPair) {
+    sums[0] += pair.source.x;
+    sums[1] += pair.source.y;
+    sums[2] += pair.source.z;
+    sums[3] += pair.target.x;
+    sums[4] += pair.target.y;
+    sums[5] += pair.target.z;
 }
 
 /// The same floor with the software prefetch the AVX2 moment loop issues (a hint
@@ -131,12 +137,7 @@ fn read_floor_prefetch(pairs: &[PointPair]) -> [f64; 6] {
                 let ahead = std::ptr::from_ref(pair).wrapping_add(64);
                 simd.sse
                     ._mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(ahead.cast::<i8>());
-                sums[0] += pair.source.x;
-                sums[1] += pair.source.y;
-                sums[2] += pair.source.z;
-                sums[3] += pair.target.x;
-                sums[4] += pair.target.y;
-                sums[5] += pair.target.z;
+                add_coordinates(&mut sums, pair);
             }
             sums
         });

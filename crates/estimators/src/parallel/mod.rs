@@ -141,9 +141,8 @@ pub fn accumulate_moments_with(
     weights: Option<&[f64]>,
     parallelism: Parallelism,
 ) -> PairMoments {
-    let (source_reference, target_reference) = default_references(pairs);
-    let pass = Pass::new(source_reference, target_reference);
-    let sums: FullSums = reduce(pairs, weights, &pass, parallelism.splits(pairs.len()));
+    let (sums, source_reference, target_reference) =
+        one_pass::<FullSums>(pairs, weights, parallelism);
     sums.into_moments(source_reference, target_reference)
 }
 
@@ -259,10 +258,22 @@ pub fn accumulate_cross_moments_with(
     weights: Option<&[f64]>,
     parallelism: Parallelism,
 ) -> CrossMoments {
+    let (sums, source_reference, target_reference) =
+        one_pass::<CrossSums>(pairs, weights, parallelism);
+    sums.into_moments(source_reference, target_reference)
+}
+
+/// The sums `S` of `pairs` about the first pair, with the two reference points.
+#[inline(always)]
+fn one_pass<S: BlockSums>(
+    pairs: &[PointPair],
+    weights: Option<&[f64]>,
+    parallelism: Parallelism,
+) -> (S, Point3, Point3) {
     let (source_reference, target_reference) = default_references(pairs);
     let pass = Pass::new(source_reference, target_reference);
-    let sums: CrossSums = reduce(pairs, weights, &pass, parallelism.splits(pairs.len()));
-    sums.into_moments(source_reference, target_reference)
+    let sums = reduce(pairs, weights, &pass, parallelism.splits(pairs.len()));
+    (sums, source_reference, target_reference)
 }
 
 /// What every block of one pass shares: the reference points (as a pair) and the
@@ -428,9 +439,8 @@ pub(crate) fn accumulate_rigid_moments(
     weights: Option<&[f64]>,
     parallelism: Parallelism,
 ) -> CrossMoments {
-    let (source_reference, target_reference) = default_references(pairs);
-    let pass = Pass::new(source_reference, target_reference);
-    let sums: RigidSums = reduce(pairs, weights, &pass, parallelism.splits(pairs.len()));
+    let (sums, source_reference, target_reference) =
+        one_pass::<RigidSums>(pairs, weights, parallelism);
     sums.0.into_moments(source_reference, target_reference)
 }
 
