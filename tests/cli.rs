@@ -141,6 +141,7 @@ fn register_json_recovers_a_known_transform() {
     assert_eq!(value["n_pairs"], 5);
     assert_eq!(value["scale"], 1.0);
     assert!(value["inliers"].is_null());
+    assert!(value["weights"].is_null());
     let rotation = truth().rotation.to_rotation_matrix().into_inner();
     for i in 0..3 {
         for j in 0..3 {

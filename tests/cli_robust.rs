@@ -77,6 +77,12 @@ fn ransac_with_parameters_reports_the_mask() {
     for (i, &inlier) in inliers.iter().enumerate() {
         assert_eq!(inlier, !OUTLIERS.contains(&i), "pair {i}");
     }
+    // RANSAC's final weights: the inliers' (here 1), 0 for the rest.
+    let weights = json["weights"].as_array().expect("weights");
+    for (i, weight) in weights.iter().enumerate() {
+        let expected = if OUTLIERS.contains(&i) { 0.0 } else { 1.0 };
+        assert_eq!(weight.as_f64(), Some(expected), "pair {i}");
+    }
     assert!(json["rms"].as_f64().unwrap() < 0.2);
     assert!(json["diagnostics"]["extra"]["hypotheses"].as_f64().unwrap() >= 1.0);
     // The spelling of the parameters, with underscores, works too.
@@ -121,6 +127,31 @@ fn every_robust_method_runs_from_the_command_line() {
         assert_eq!(json["method"], method);
         let inliers = mask(&json);
         assert_eq!(inliers.len(), 30, "{method} {params:?}");
+        // The final weights, one a pair in input order, each in [0, 1] for the
+        // reweighting methods (minimax and l1 report their own support weights).
+        let weights: Vec<f64> = json["weights"]
+            .as_array()
+            .unwrap_or_else(|| panic!("{method}: weights"))
+            .iter()
+            .map(|w| w.as_f64().unwrap())
+            .collect();
+        assert_eq!(weights.len(), 30, "{method} {params:?}");
+        assert!(
+            weights.iter().all(|w| w.is_finite() && *w >= 0.0),
+            "{method}"
+        );
+        if method == "gnc" || method == "irls" {
+            assert!(weights.iter().all(|w| *w <= 1.0), "{method} {params:?}");
+            let outlier_weight = OUTLIERS.iter().map(|&i| weights[i]).fold(0.0, f64::max);
+            let inlier_weight = (0..30)
+                .filter(|i| !OUTLIERS.contains(i))
+                .map(|i| weights[i])
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                outlier_weight < inlier_weight,
+                "{method} {params:?}: an outlier weighs {outlier_weight}, an inlier {inlier_weight}"
+            );
+        }
         if method == "gnc" || method == "irls" {
             for (i, &inlier) in inliers.iter().enumerate() {
                 assert_eq!(

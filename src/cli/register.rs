@@ -59,7 +59,8 @@ A minimal PAIRS.csv:
 
 JSON fields: method, n_pairs, target_from_source {rotation (3x3, row-major), \
 translation}, scale, rms, max_residual, residuals (input order), inliers (null \
-unless the method classifies), diagnostics (warnings as strings, geometry, \
+unless the method classifies), weights (a robust method's final per-pair \
+weights; null otherwise), diagnostics (warnings as strings, geometry, \
 consistency, reflection, triangle, ...).
 
 Run `framereg methods` for the estimators and their parameters.";

@@ -12,7 +12,7 @@
 //!   },
 //!   "scale": 1.0,
 //!   "rms": 0.0, "max_residual": 0.0,
-//!   "residuals": [...], "inliers": null,
+//!   "residuals": [...], "inliers": null, "weights": null,
 //!   "diagnostics": {...}
 //! }
 //! ```
@@ -110,6 +110,10 @@ pub struct RegistrationFile {
     pub residuals: Option<Vec<f64>>,
     /// Inlier mask, input order (`null` when the method does not classify).
     pub inliers: Option<Vec<bool>>,
+    /// The final per-pair weights a robust method settled on, input order
+    /// (`null` for the closed-form methods).
+    #[serde(default)]
+    pub weights: Option<Vec<f64>>,
     /// The estimator's diagnostics (structured figures plus `warnings` as
     /// human-readable strings).
     pub diagnostics: Option<serde_json::Value>,
@@ -131,6 +135,7 @@ impl RegistrationFile {
             max_residual: Some(registration.max_residual()),
             residuals: Some(registration.residuals.clone()),
             inliers: registration.inliers.clone(),
+            weights: registration.weights.clone(),
             diagnostics: Some(diagnostics),
         }
     }
@@ -256,6 +261,7 @@ mod tests {
                 max_residual: None,
                 residuals: None,
                 inliers: None,
+                weights: None,
                 diagnostics: None,
             },
             target_from_source: Isometry3::new(
