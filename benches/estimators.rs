@@ -124,7 +124,8 @@ fn add_coordinates(sums: &mut [f64; 6], pair: &PointPair) {
 }
 
 /// The same floor with the software prefetch the AVX2 moment loop issues (a hint
-/// for the cache line 64 pairs ahead), where the CPU has AVX2; the plain floor
+/// for the cache line 64 pairs ahead, the loop's private `PREFETCH_DISTANCE` in
+/// `parallel/avx2.rs`), where the CPU has AVX2; the plain floor
 /// elsewhere. Without the hint, a single thread reading pairs from main memory
 /// keeps too few cache misses in flight to reach the memory's bandwidth, and the
 /// plain floor is then no floor: the prefetching kernel beats it.
@@ -146,7 +147,7 @@ fn read_floor_prefetch(pairs: &[PointPair]) -> [f64; 6] {
 }
 
 /// The prefetching floor split across the rayon pool.
-fn read_floor_rayon(pairs: &[PointPair]) -> [f64; 6] {
+fn read_floor_prefetch_rayon(pairs: &[PointPair]) -> [f64; 6] {
     pairs.par_chunks(16 * 1024).map(read_floor_prefetch).reduce(
         || [0.0; 6],
         |a, b| {
@@ -233,9 +234,9 @@ fn bandwidth(c: &mut Criterion) {
             },
         );
         group.bench_with_input(
-            BenchmarkId::new("read-floor-rayon", count),
+            BenchmarkId::new("read-floor-prefetch-rayon", count),
             &pairs,
-            |b, pairs| b.iter(|| black_box(read_floor_rayon(black_box(pairs)))),
+            |b, pairs| b.iter(|| black_box(read_floor_prefetch_rayon(black_box(pairs)))),
         );
         group.bench_with_input(
             BenchmarkId::new("kabsch-kernel-sequential", count),

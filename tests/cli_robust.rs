@@ -127,8 +127,10 @@ fn every_robust_method_runs_from_the_command_line() {
         assert_eq!(json["method"], method);
         let inliers = mask(&json);
         assert_eq!(inliers.len(), 30, "{method} {params:?}");
-        // The final weights, one a pair in input order, each in [0, 1] for the
-        // reweighting methods (minimax and l1 report their own support weights).
+        // The final weights, one a pair in input order, finite and non-negative;
+        // for the reweighting methods also at most 1, every outlier below every
+        // inlier, and the inlier mask exact (minimax and l1 report their own
+        // support weights).
         let weights: Vec<f64> = json["weights"]
             .as_array()
             .unwrap_or_else(|| panic!("{method}: weights"))
@@ -151,8 +153,6 @@ fn every_robust_method_runs_from_the_command_line() {
                 outlier_weight < inlier_weight,
                 "{method} {params:?}: an outlier weighs {outlier_weight}, an inlier {inlier_weight}"
             );
-        }
-        if method == "gnc" || method == "irls" {
             for (i, &inlier) in inliers.iter().enumerate() {
                 assert_eq!(
                     inlier,

@@ -28,9 +28,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use framereg::core::metrics::orthogonality_defect;
-use framereg::core::{
-    Isometry3, Matrix3, Registration, Rotation3, Translation3, UnitQuaternion, Vector3,
-};
+use framereg::core::{Isometry3, Matrix3, Registration, Translation3, Vector3};
 
 use super::csv_input::{display_name, read_text};
 use super::error::{CliError, Location};
@@ -83,8 +81,7 @@ impl RigidTransform {
                  (at most {ROTATION_TOLERANCE:e} allowed), determinant {determinant} (must be +1)"
             ));
         }
-        let rotation =
-            UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(matrix));
+        let rotation = framereg::core::quaternion_of_rotation(&matrix);
         let translation = Translation3::from(Vector3::from(self.translation));
         Ok(Isometry3::from_parts(translation, rotation))
     }
@@ -112,7 +109,6 @@ pub struct RegistrationFile {
     pub inliers: Option<Vec<bool>>,
     /// The final per-pair weights a robust method settled on, input order
     /// (`null` for the closed-form methods).
-    #[serde(default)]
     pub weights: Option<Vec<f64>>,
     /// The estimator's diagnostics (structured figures plus `warnings` as
     /// human-readable strings).

@@ -60,6 +60,7 @@ pub mod estimator;
 pub mod geometry;
 pub mod mapping;
 pub mod math;
+pub mod matrix_to_quaternion;
 pub mod metrics;
 pub mod moments;
 pub mod pair;
@@ -82,6 +83,7 @@ pub use math::{
     Isometry3, Matrix3, Matrix4, Point3, Rotation3, Similarity3, Translation3, UnitQuaternion,
     Vector3,
 };
+pub use matrix_to_quaternion::quaternion_of_rotation;
 pub use moments::PairMoments;
 pub use pair::PointPair;
 pub use problem::{DEFAULT_SEED, Problem};

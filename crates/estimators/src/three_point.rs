@@ -79,8 +79,6 @@ use framereg_core::{
     Registration, RegistrationError, ScaleModel, Translation3, TriangleGeometry, Vector3,
 };
 
-use crate::rotation::quaternion_of_rotation;
-
 /// Up to this many usable pairs, [`TripleChoice::BestConditioned`] scores every
 /// triple (O(n³)); above it, it uses the O(n) farthest-point heuristic.
 pub const EXHAUSTIVE_TRIPLE_LIMIT: usize = 32;
@@ -547,13 +545,13 @@ impl Triangle {
 }
 
 /// An isometry from an orthonormal rotation block and a translation (Shepperd's
-/// matrix-to-quaternion conversion, [`quaternion_of_rotation`]; unit to rounding
+/// matrix-to-quaternion conversion, [`framereg_core::quaternion_of_rotation`]; unit to rounding
 /// for an orthonormal block).
 #[inline(always)]
 pub(crate) fn isometry_from_parts(rotation: &Matrix3, translation: &Vector3) -> Isometry3 {
     Isometry3::from_parts(
         Translation3::from(*translation),
-        quaternion_of_rotation(rotation),
+        framereg_core::quaternion_of_rotation(rotation),
     )
 }
 

@@ -14,7 +14,7 @@
 //! "Rotation averaging", IJCV 103, 2013, §5; Moakher, SIAM J. Matrix Anal. Appl.
 //! 24(1), 2002; Kabsch 1976 for the same fix in point registration).
 
-use framereg_core::{Matrix3, Rotation3, UnitQuaternion};
+use framereg_core::{Matrix3, UnitQuaternion};
 use serde::{Deserialize, Serialize};
 
 /// Below this σ₂/σ₁ the projection is not unique (the input is nearly rank one).
@@ -83,7 +83,7 @@ pub fn nearest_rotation(m: &Matrix3) -> Option<Projection> {
 /// re-orthogonalisation: `UnitQuaternion::from_matrix` starts at the identity and
 /// iterates, which is neither needed nor exact here).
 pub(crate) fn rotation_from_matrix(r: &Matrix3) -> UnitQuaternion {
-    let q = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(*r));
+    let q = framereg_core::quaternion_of_rotation(r);
     UnitQuaternion::new_normalize(q.into_inner())
 }
 

@@ -1,5 +1,5 @@
 //! The block loop on four `f64` at a time (AVX2, x86-64-v3), run when the CPU has
-//! it ([`Kernel::detect`](super::block::Kernel::detect)).
+//! it ([`InnerLoop::detect`](super::block::InnerLoop::detect)).
 //!
 //! Each pair is read as two overlapping vectors of its six coordinates less the
 //! reference point, `u = [dx, dy, dz, ex]` and `v = [dz, ex, ey, ez]`, and every
@@ -19,9 +19,10 @@
 //! | `Σ (w v) e_z`       | `ey_ez` (2)                                  |
 //! | `Σ (w v) v`         | `cc` (2, 3)                                  |
 //!
-//! Each lane is the same product, taken the same way round, as in the
-//! [portable](super::portable) loop, and the pairs are summed in the same order,
-//! so both loops give the same bits. The rigid fit's loop keeps five running
+//! Each lane that [`PackedSums::cross`] and [`PackedSums::full`] read is the same
+//! product, taken the same way round, as in the [portable](super::portable) loop,
+//! and the pairs are summed in the same order, so both loops give the same bits.
+//! (The three lanes documented as not read hold other products here.) The rigid fit's loop keeps five running
 //! vectors and costs about 15 instructions a pair, against about 25 for the
 //! portable one.
 
@@ -35,9 +36,10 @@ use super::Pass;
 use super::block::PackedSums;
 
 /// Pairs ahead of the current one whose cache line the loop asks for (a software
-/// prefetch): 32 pairs, 1.5 KiB, about one memory latency of the loop's work.
-/// Without it a pass over pairs in main memory ran at half the read bandwidth
-/// (the loop's own work keeps too few cache misses in flight).
+/// prefetch): 64 pairs, 3 KiB. Measured over 10⁶ pairs (48 MB, beyond the L2
+/// cache) against the plain read of the same bytes: 16 pairs ahead 1.26×, 32
+/// 1.10×, 64 1.01×, 128 no better. Without the prefetch the pass took 7.0 ms
+/// instead of 2.0 ms: the loop's own work keeps too few cache misses in flight.
 const PREFETCH_DISTANCE: usize = 64;
 
 /// The sums of one block (see
@@ -92,6 +94,13 @@ impl<const WEIGHTED: bool, const NORM: bool, const SCATTER: bool> NullaryFnOnce
         let (mut u_u, mut u_dy, mut u_dz) = (zero, zero, zero);
         let (mut v_ex, mut v_ez, mut v_v) = (zero, zero, zero);
         let mut w_sum = 0.0;
+        // As long as `pairs` (the caller cut both), so that `weights[index]` needs no
+        // bounds check in the loop.
+        let weights = if WEIGHTED {
+            &weights[..pairs.len()]
+        } else {
+            weights
+        };
         for (index, pair) in pairs.iter().enumerate() {
             // A hint, never a read: an address past the end is harmless.
             let ahead = std::ptr::from_ref(pair).wrapping_add(PREFETCH_DISTANCE);

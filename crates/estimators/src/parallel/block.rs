@@ -5,10 +5,11 @@
 //! `f64` that map onto the 128-bit registers every x86-64 (and aarch64) CPU has,
 //! and [`avx2`](super::avx2), on four `f64` at a time, which runs when the CPU has
 //! AVX2 (x86-64-v3: Intel since Haswell, AMD since Excavator), detected once at
-//! run time. Both perform, for every sum, the same IEEE operations in the same
-//! order (a product `(w·a)·b` is taken the same way round, no fused multiply-add),
-//! so that the result is the same bits whichever loop runs — on any machine, as
-//! on any number of threads (see the [module docs](super)).
+//! run time. For every sum that [`PackedSums::cross`] and [`PackedSums::full`]
+//! read, both perform the same IEEE operations in the same order (a product
+//! `(w·a)·b` is taken the same way round, no fused multiply-add), so that the
+//! result is the same bits whichever loop runs — on any machine, as on any number
+//! of threads (see the [module docs](super)).
 
 use framereg_core::PointPair;
 
@@ -51,7 +52,7 @@ pub(super) struct PackedSums {
 
 /// Which inner loop sums a block.
 #[derive(Debug, Clone, Copy)]
-pub(super) enum Kernel {
+pub(super) enum InnerLoop {
     /// The 128-bit loop, on every CPU.
     Portable,
     /// The 256-bit loop, when the CPU has AVX2.
@@ -59,15 +60,15 @@ pub(super) enum Kernel {
     Avx2(pulp::x86::V3),
 }
 
-impl Kernel {
+impl InnerLoop {
     /// The fastest loop this CPU runs (the CPU is asked once per process).
     #[inline(always)]
     pub(super) fn detect() -> Self {
         #[cfg(target_arch = "x86_64")]
         if let Some(simd) = pulp::x86::V3::try_new() {
-            return Kernel::Avx2(simd);
+            return InnerLoop::Avx2(simd);
         }
-        Kernel::Portable
+        InnerLoop::Portable
     }
 
     /// The sums of one block, in input order: the cross terms always, `aa` and
@@ -97,11 +98,11 @@ impl Kernel {
         pass: &Pass,
     ) -> PackedSums {
         match self {
-            Kernel::Portable => {
+            InnerLoop::Portable => {
                 super::portable::block::<WEIGHTED, NORM, SCATTER>(pairs, weights, pass)
             }
             #[cfg(target_arch = "x86_64")]
-            Kernel::Avx2(simd) => {
+            InnerLoop::Avx2(simd) => {
                 super::avx2::block::<WEIGHTED, NORM, SCATTER>(simd, pairs, weights, pass)
             }
         }

@@ -33,7 +33,7 @@
 //! software prefetch 64 pairs ahead; elsewhere a loop on pairs of `f64` in the
 //! memory order of the coordinates (about 25 SSE2 instructions a pair). Measured
 //! on the 2-core Xeon of [`PARALLEL_CROSSOVER`], one thread, rigid fit: 1.8 ns a
-//! pair from cache, 2.0–2.2 ns over 10⁶ pairs (48 MB), where the plain read of the
+//! pair from cache, 2.0–2.2 ns over 10⁶ pairs (48 MB, beyond the L2), where the plain read of the
 //! same bytes took 2.5–3.4 ns (it keeps too few cache misses in flight) and the same
 //! read with the prefetch 1.8–1.9 ns (`bandwidth` group of
 //! `benches/estimators.rs`). Without the prefetch the loop took 7 ns a pair over
@@ -44,7 +44,7 @@
 use framereg_core::{Matrix3, PairMoments, Point3, PointPair, Vector3};
 use serde::{Deserialize, Serialize};
 
-use block::Kernel;
+use block::InnerLoop;
 
 #[cfg(target_arch = "x86_64")]
 mod avx2;
@@ -280,7 +280,7 @@ fn one_pass<S: BlockSums>(
 /// inner loop, chosen once for the pass.
 struct Pass {
     references: PointPair,
-    kernel: Kernel,
+    inner_loop: InnerLoop,
 }
 
 impl Pass {
@@ -288,7 +288,7 @@ impl Pass {
     fn new(source: Point3, target: Point3) -> Self {
         Self {
             references: PointPair::new(source, target),
-            kernel: Kernel::detect(),
+            inner_loop: InnerLoop::detect(),
         }
     }
 }
@@ -401,7 +401,7 @@ impl CrossSums {
 
 impl BlockSums for CrossSums {
     fn block(pairs: &[PointPair], weights: Option<&[f64]>, pass: &Pass) -> Self {
-        pass.kernel
+        pass.inner_loop
             .sums::<true, false>(pairs, weights, pass)
             .cross()
     }
@@ -420,7 +420,7 @@ struct RigidSums(CrossSums);
 impl BlockSums for RigidSums {
     fn block(pairs: &[PointPair], weights: Option<&[f64]>, pass: &Pass) -> Self {
         Self(
-            pass.kernel
+            pass.inner_loop
                 .sums::<false, false>(pairs, weights, pass)
                 .cross(),
         )
@@ -475,7 +475,9 @@ impl FullSums {
 
 impl BlockSums for FullSums {
     fn block(pairs: &[PointPair], weights: Option<&[f64]>, pass: &Pass) -> Self {
-        pass.kernel.sums::<true, true>(pairs, weights, pass).full()
+        pass.inner_loop
+            .sums::<true, true>(pairs, weights, pass)
+            .full()
     }
 
     fn merge(mut self, right: Self) -> Self {
@@ -505,42 +507,91 @@ mod tests {
     }
 
     /// The moments of `pairs` with the given inner loop, on one thread.
-    fn sums_with<S: BlockSums>(kernel: Kernel, pairs: &[PointPair], weights: Option<&[f64]>) -> S {
+    fn sums_with<S: BlockSums>(
+        inner_loop: InnerLoop,
+        pairs: &[PointPair],
+        weights: Option<&[f64]>,
+    ) -> S {
         let (source, target) = default_references(pairs);
         let pass = Pass {
             references: PointPair::new(source, target),
-            kernel,
+            inner_loop,
         };
         reduce(pairs, weights, &pass, false)
     }
 
+    /// Every `f64` of a set of moments, as bits (`==` on `f64` would let 0.0 and
+    /// −0.0 pass as equal).
+    fn moment_bits(m: &PairMoments) -> Vec<u64> {
+        let mut all = vec![m.weight_sum];
+        all.extend(m.sum_source.iter().chain(&m.sum_target));
+        all.extend(m.sum_source_source.iter().chain(&m.sum_target_target));
+        all.extend(m.sum_target_source.iter());
+        all.into_iter().map(f64::to_bits).collect()
+    }
+
+    fn cross_bits(m: &CrossMoments) -> Vec<u64> {
+        let mut all = vec![m.weight_sum, m.sum_source_squared_norm];
+        all.extend(m.sum_source.iter().chain(&m.sum_target));
+        all.extend(m.sum_target_source.iter());
+        all.into_iter().map(f64::to_bits).collect()
+    }
+
+    /// On a CPU with AVX2 the AVX2 loop is the one chosen (so that the test below
+    /// compares two different loops there).
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn avx2_is_chosen_where_the_cpu_has_it() {
+        let has_avx2 =
+            std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma");
+        assert_eq!(matches!(InnerLoop::detect(), InnerLoop::Avx2(_)), has_avx2);
+    }
+
     /// The AVX2 loop (where the CPU has it: elsewhere both sides are the portable
-    /// loop) gives the same bits as the portable one, weighted or not, for every
-    /// kind of sum, on data far from the origin with weights that are not powers
-    /// of two (so that `(w a) b` and `(w b) a` would round differently).
+    /// loop, and `avx2_is_chosen_where_the_cpu_has_it` says which) gives the same
+    /// bits as the portable one, weighted or not, for every kind of sum: on random
+    /// points at scales from 1e-6 to 1e6 about offsets up to 1e9, with random
+    /// weights (so that `(w a) b` and `(w b) a`, or `w (a b)`, would round
+    /// differently in most lanes).
     #[test]
     fn every_inner_loop_gives_the_same_bits() {
-        let offset = PointPair::from_arrays([1e6, -2e6, 3e5], [-7e5, 4e6, 1e6]);
-        for count in [1, 2, 3, 31, 32, 255, 256, 257, 4099] {
-            let pairs: Vec<PointPair> = sample(count)
-                .iter()
-                .map(|pair| {
-                    PointPair::new(
-                        pair.source * 123.456 + offset.source.coords,
-                        pair.target * 654.321 + offset.target.coords,
-                    )
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0xB175);
+        let (portable, detected) = (InnerLoop::Portable, InnerLoop::detect());
+        for (trial, count) in [1, 2, 3, 5, 31, 32, 33, 255, 256, 257, 1000, 4099]
+            .into_iter()
+            .enumerate()
+        {
+            let spread = 10f64.powi(-6 + (trial as i32 % 13));
+            let offset = 10f64.powi(trial as i32 % 10);
+            let point = |rng: &mut rand_chacha::ChaCha8Rng| {
+                Point3::new(
+                    offset + spread * rng.random_range(-1.0..1.0),
+                    -offset + spread * rng.random_range(-1.0..1.0),
+                    0.5 * offset + spread * rng.random_range(-1.0..1.0),
+                )
+            };
+            let pairs: Vec<PointPair> = (0..count)
+                .map(|_| {
+                    let source = point(&mut rng);
+                    PointPair::new(source, point(&mut rng))
                 })
                 .collect();
-            let weights: Vec<f64> = (0..count).map(|i| 0.1 + (i % 13) as f64 / 7.0).collect();
+            let weights: Vec<f64> = (0..count).map(|_| rng.random_range(0.01..10.0)).collect();
             for w in [None, Some(weights.as_slice())] {
-                let (portable, detected) = (Kernel::Portable, Kernel::detect());
+                let label = format!(
+                    "{count} pairs, spread {spread:e}, weighted: {}",
+                    w.is_some()
+                );
                 let (s, t) = default_references(&pairs);
-                let full = |k| sums_with::<FullSums>(k, &pairs, w).into_moments(s, t);
-                let cross = |k| sums_with::<CrossSums>(k, &pairs, w).into_moments(s, t);
-                let rigid = |k| sums_with::<RigidSums>(k, &pairs, w).0.into_moments(s, t);
-                assert_eq!(full(portable), full(detected), "{count} pairs, {w:?}");
-                assert_eq!(cross(portable), cross(detected), "{count} pairs");
-                assert_eq!(rigid(portable), rigid(detected), "{count} pairs");
+                let full = |k| moment_bits(&sums_with::<FullSums>(k, &pairs, w).into_moments(s, t));
+                let cross =
+                    |k| cross_bits(&sums_with::<CrossSums>(k, &pairs, w).into_moments(s, t));
+                let rigid =
+                    |k| cross_bits(&sums_with::<RigidSums>(k, &pairs, w).0.into_moments(s, t));
+                assert_eq!(full(portable), full(detected), "full, {label}");
+                assert_eq!(cross(portable), cross(detected), "cross, {label}");
+                assert_eq!(rigid(portable), rigid(detected), "rigid, {label}");
             }
         }
     }

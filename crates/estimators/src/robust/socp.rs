@@ -48,9 +48,7 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
-use framereg_core::{
-    Isometry3, Matrix3, Point3, PointPair, Rotation3, Translation3, UnitQuaternion, Vector3,
-};
+use framereg_core::{Isometry3, Matrix3, Point3, PointPair, Rotation3, Translation3, Vector3};
 
 use super::common::base_weight;
 
@@ -243,7 +241,7 @@ impl Scaled {
             - rotation * self.source_centroid.coords;
         Isometry3::from_parts(
             Translation3::from(translation),
-            UnitQuaternion::from_rotation_matrix(rotation),
+            framereg_core::quaternion_of_rotation(rotation.matrix()),
         )
     }
 
