@@ -26,6 +26,7 @@ use crate::math::{Matrix3, UnitQuaternion};
 /// let q = quaternion_of_rotation(half_turn.matrix());
 /// assert!(q.w.abs() < 1e-16 && (q.j - 1.0).abs() < 1e-16);
 /// ```
+#[inline]
 pub fn quaternion_of_rotation(rotation: &Matrix3) -> UnitQuaternion {
     let m = |r: usize, c: usize| rotation[(r, c)];
     let (d0, d1, d2) = (m(0, 0), m(1, 1), m(2, 2));
