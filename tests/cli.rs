@@ -3,15 +3,13 @@
 
 use std::fs;
 use std::io::Write;
-use std::path::Path;
 use std::process::{Command, Output, Stdio};
 
 use framereg::core::{Isometry3, Point3, PointPair, Vector3};
 use framereg::estimate::{Problem, registry};
-use serde_json::Value;
 
 mod common;
-use common::{Scratch, framereg};
+use common::{Scratch, assert_mentions, assert_success, f64_at, framereg, json, p, stderr, stdout};
 
 fn framereg_with_stdin(args: &[&str], stdin: &str) -> Output {
     let mut child = Command::new(env!("CARGO_BIN_EXE_framereg"))
@@ -28,39 +26,6 @@ fn framereg_with_stdin(args: &[&str], stdin: &str) -> Output {
         .write_all(stdin.as_bytes())
         .unwrap();
     child.wait_with_output().unwrap()
-}
-
-fn stdout(output: &Output) -> String {
-    String::from_utf8(output.stdout.clone()).unwrap()
-}
-
-fn stderr(output: &Output) -> String {
-    String::from_utf8(output.stderr.clone()).unwrap()
-}
-
-fn assert_success(output: &Output) {
-    assert!(
-        output.status.success(),
-        "status {:?}\nstdout:\n{}\nstderr:\n{}",
-        output.status,
-        stdout(output),
-        stderr(output)
-    );
-}
-
-fn p(path: &Path) -> &str {
-    path.to_str().unwrap()
-}
-
-fn json(text: &str) -> Value {
-    serde_json::from_str(text).unwrap_or_else(|e| panic!("not JSON ({e}):\n{text}"))
-}
-
-fn f64_at(value: &Value, pointer: &str) -> f64 {
-    value
-        .pointer(pointer)
-        .and_then(Value::as_f64)
-        .unwrap_or_else(|| panic!("no number at {pointer}"))
 }
 
 const HEADER: &str = "src_x,src_y,src_z,dst_x,dst_y,dst_z";
@@ -427,8 +392,7 @@ fn register_weight_column() {
 fn fewer_than_three_pairs() {
     let text = csv(&exact_pairs()[..2]);
     let message = register_fails("few", &text, &[]);
-    assert!(message.contains("at least 3 point pairs"), "{message}");
-    assert!(message.contains("2 pairs"), "{message}");
+    assert_mentions(&message, &["at least 3 point pairs", "2 pairs"]);
 }
 
 #[test]
@@ -436,53 +400,60 @@ fn nan_names_the_pair_and_line() {
     let mut text = format!("# comment\n{HEADER}\n");
     text.push_str("0,0,0,1,1,1\n\n1,0,0,2,1,1\nNaN,1,0,1,2,1\n0,0,1,1,1,2\n");
     let message = register_fails("nan", &text, &[]);
-    assert!(message.contains("line 6"), "{message}");
-    assert!(message.contains("column 1 (src_x)"), "{message}");
-    assert!(message.contains("pair 2"), "{message}");
-    assert!(message.contains("non-finite"), "{message}");
+    assert_mentions(
+        &message,
+        &["line 6", "column 1 (src_x)", "pair 2", "non-finite"],
+    );
 }
 
 #[test]
 fn infinity_names_the_pair_and_line() {
     let text = format!("{HEADER}\n0,0,0,1,1,1\n1,0,0,2,1,1\n0,1,0,1,2,1\n0,0,1,1,1,-inf\n");
     let message = register_fails("inf", &text, &[]);
-    assert!(message.contains("line 5, column 6 (dst_z)"), "{message}");
-    assert!(message.contains("pair 3"), "{message}");
+    assert_mentions(&message, &["line 5, column 6 (dst_z)", "pair 3"]);
 }
 
 #[test]
 fn coincident_source_points() {
     let text = format!("{HEADER}\n5,5,5,0,0,0\n5,5,5,1,0,0\n5,5,5,0,1,0\n");
     let message = register_fails("coincident-src", &text, &[]);
-    assert!(message.contains("the source points (columns"), "{message}");
-    assert!(message.contains("are coincident"), "{message}");
-    assert!(message.contains("src_x,src_y,src_z"), "{message}");
-    assert!(message.contains("lines 2 to 4"), "{message}");
+    assert_mentions(
+        &message,
+        &[
+            "the source points (columns",
+            "are coincident",
+            "src_x,src_y,src_z",
+            "lines 2 to 4",
+        ],
+    );
 }
 
 #[test]
 fn coincident_target_points() {
     let text = format!("{HEADER}\n0,0,0,5,5,5\n1,0,0,5,5,5\n0,1,0,5,5,5\n");
     let message = register_fails("coincident-dst", &text, &[]);
-    assert!(message.contains("the target points (columns"), "{message}");
-    assert!(message.contains("are coincident"), "{message}");
-    assert!(message.contains("dst_x,dst_y,dst_z"), "{message}");
+    assert_mentions(
+        &message,
+        &[
+            "the target points (columns",
+            "are coincident",
+            "dst_x,dst_y,dst_z",
+        ],
+    );
 }
 
 #[test]
 fn collinear_source_points() {
     let text = format!("{HEADER}\n0,0,0,0,0,0\n1,1,1,1,0,0\n2,2,2,0,1,0\n3,3,3,0,0,1\n");
     let message = register_fails("collinear-src", &text, &[]);
-    assert!(message.contains("the source points (columns"), "{message}");
-    assert!(message.contains("are collinear"), "{message}");
+    assert_mentions(&message, &["the source points (columns", "are collinear"]);
 }
 
 #[test]
 fn collinear_target_points() {
     let text = format!("{HEADER}\n0,0,0,0,0,0\n1,0,0,10,0,0\n0,1,0,20,0,0\n0,0,1,30,0,0\n");
     let message = register_fails("collinear-dst", &text, &[]);
-    assert!(message.contains("the target points (columns"), "{message}");
-    assert!(message.contains("are collinear"), "{message}");
+    assert_mentions(&message, &["the target points (columns", "are collinear"]);
 }
 
 #[test]
@@ -511,9 +482,14 @@ fn weighted(weights: [&str; 4]) -> String {
 #[test]
 fn negative_weight() {
     let message = register_fails("negative-weight", &weighted(["1", "1", "-2", "1"]), &[]);
-    assert!(message.contains("line 4, column 7 (weight)"), "{message}");
-    assert!(message.contains("pair 2 (line 4)"), "{message}");
-    assert!(message.contains("negative weight -2"), "{message}");
+    assert_mentions(
+        &message,
+        &[
+            "line 4, column 7 (weight)",
+            "pair 2 (line 4)",
+            "negative weight -2",
+        ],
+    );
 }
 
 #[test]
@@ -524,9 +500,10 @@ fn non_finite_weight() {
             &weighted(["1", bad, "1", "1"]),
             &[],
         );
-        assert!(message.contains("line 3, column 7 (weight)"), "{message}");
-        assert!(message.contains("pair 1"), "{message}");
-        assert!(message.contains("non-finite"), "{message}");
+        assert_mentions(
+            &message,
+            &["line 3, column 7 (weight)", "pair 1", "non-finite"],
+        );
     }
 }
 

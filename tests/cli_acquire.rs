@@ -13,25 +13,7 @@ use rand_chacha::ChaCha8Rng;
 use serde_json::Value;
 
 mod common;
-use common::{Scratch, framereg};
-
-fn stdout(output: &Output) -> String {
-    String::from_utf8(output.stdout.clone()).unwrap()
-}
-
-fn stderr(output: &Output) -> String {
-    String::from_utf8(output.stderr.clone()).unwrap()
-}
-
-fn assert_success(output: &Output) {
-    assert!(
-        output.status.success(),
-        "status {:?}\nstdout:\n{}\nstderr:\n{}",
-        output.status,
-        stdout(output),
-        stderr(output)
-    );
-}
+use common::{Scratch, assert_mentions, assert_success, f64_at, framereg, json, p, stderr, stdout};
 
 /// Asserts exit status `code`, nothing on standard output, and returns
 /// standard error.
@@ -47,21 +29,6 @@ fn assert_fails(output: &Output, code: i32) -> String {
     let message = stderr(output);
     assert!(message.starts_with("error: "), "{message}");
     message
-}
-
-fn p(path: &Path) -> &str {
-    path.to_str().unwrap()
-}
-
-fn json(text: &str) -> Value {
-    serde_json::from_str(text).unwrap_or_else(|e| panic!("not JSON ({e}):\n{text}"))
-}
-
-fn f64_at(value: &Value, pointer: &str) -> f64 {
-    value
-        .pointer(pointer)
-        .and_then(Value::as_f64)
-        .unwrap_or_else(|| panic!("no number at {pointer} in {value}"))
 }
 
 /// The rows of a pairs CSV (after its header), as numbers.
@@ -269,8 +236,7 @@ fn associate_offset_shifts_the_estimate_clock() {
     let out = scratch.path("pairs.csv");
     let output = framereg(&["associate", p(&robot), p(&tracker), "-o", p(&out)]);
     let message = assert_fails(&output, 1);
-    assert!(message.contains("no timestamps match"), "{message}");
-    assert!(message.contains("--offset"), "{message}");
+    assert_mentions(&message, &["no timestamps match", "--offset"]);
     assert!(!out.exists());
 
     let output = framereg(&[
