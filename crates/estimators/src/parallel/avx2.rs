@@ -33,7 +33,7 @@ use pulp::x86::V3;
 use pulp::{NullaryFnOnce, cast, f64x4};
 
 use super::Pass;
-use super::block::PackedSums;
+use super::block::{PackedSums, weights_for_loop};
 
 /// Pairs ahead of the current one whose cache line the loop asks for (a software
 /// prefetch): 64 pairs, 3 KiB. Measured over 10⁶ pairs (48 MB, beyond the L2
@@ -94,13 +94,7 @@ impl<const WEIGHTED: bool, const NORM: bool, const SCATTER: bool> NullaryFnOnce
         let (mut u_u, mut u_dy, mut u_dz) = (zero, zero, zero);
         let (mut v_ex, mut v_ez, mut v_v) = (zero, zero, zero);
         let mut w_sum = 0.0;
-        // As long as `pairs` (the caller cut both), so that `weights[index]` needs no
-        // bounds check in the loop.
-        let weights = if WEIGHTED {
-            &weights[..pairs.len()]
-        } else {
-            weights
-        };
+        let weights = weights_for_loop::<WEIGHTED>(weights, pairs.len());
         for (index, pair) in pairs.iter().enumerate() {
             // A hint, never a read: an address past the end is harmless.
             let ahead = std::ptr::from_ref(pair).wrapping_add(PREFETCH_DISTANCE);

@@ -50,6 +50,14 @@ pub(super) struct PackedSums {
     pub cc: F2,
 }
 
+/// The weights cut to the `pairs` pairs of a block (the caller cut both to the same
+/// length already; saying so inside the loop's function lets the compiler drop
+/// the bounds check of `weights[index]` on every pair). Unweighted, as given.
+#[inline(always)]
+pub(super) fn weights_for_loop<const WEIGHTED: bool>(weights: &[f64], pairs: usize) -> &[f64] {
+    if WEIGHTED { &weights[..pairs] } else { weights }
+}
+
 /// Which inner loop sums a block.
 #[derive(Debug, Clone, Copy)]
 pub(super) enum InnerLoop {

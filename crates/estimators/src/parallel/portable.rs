@@ -9,7 +9,7 @@
 use framereg_core::PointPair;
 
 use super::Pass;
-use super::block::{F2, PackedSums};
+use super::block::{F2, PackedSums, weights_for_loop};
 
 #[inline(always)]
 fn add(a: F2, b: F2) -> F2 {
@@ -61,13 +61,7 @@ pub(super) fn block<const WEIGHTED: bool, const NORM: bool, const SCATTER: bool>
     let (mut ex_d, mut ey_d, mut ez_d, mut dz_e, mut dz_ex) = (z, z, z, z, z);
     let (mut aa, mut bb, mut dx_dy, mut d_dz, mut ex_e, mut ey_ez, mut cc) = (z, z, z, z, z, z, z);
     let mut w_sum = 0.0;
-    // As long as `pairs` (the caller cut both), so that `weights[index]` needs no
-    // bounds check in the loop.
-    let weights = if WEIGHTED {
-        &weights[..pairs.len()]
-    } else {
-        weights
-    };
+    let weights = weights_for_loop::<WEIGHTED>(weights, pairs.len());
     for (index, pair) in pairs.iter().enumerate() {
         let a = sub([pair.source.x, pair.source.y], ra);
         let b = sub([pair.source.z, pair.target.x], rb);
