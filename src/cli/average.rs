@@ -11,8 +11,9 @@ use framereg::pose::{Pose, PoseConvention};
 use framereg_fusion::average::{self, Average, Sample};
 
 use super::args::parse_param;
-use super::csv_input::{display_name, read_text};
+use super::csv_input::display_name;
 use super::error::{CliError, Location};
+use super::json_input::read_json;
 use super::output::{print, to_json, warn, write_atomically};
 use super::registration_file::{RegistrationFile, RigidTransform};
 use super::report::{fixed, matrix4};
@@ -253,21 +254,7 @@ fn rows(matrix: &Matrix4) -> [[f64; 4]; 4] {
 /// as `framereg convert` checks them, and the covariance when present.
 fn load_sample(path: &Path) -> Result<Sample, CliError> {
     let name = display_name(path);
-    let text = read_text(path)?;
-    let value: serde_json::Value = serde_json::from_str(&text).map_err(|error| {
-        let location = if error.line() > 0 {
-            Location::field(&name, error.line(), error.column(), "")
-        } else {
-            Location::file(&name)
-        };
-        let message = error.to_string();
-        let suffix = format!(" at line {} column {}", error.line(), error.column());
-        let message = message
-            .strip_suffix(&suffix)
-            .unwrap_or(&message)
-            .to_string();
-        CliError::input(location, format!("not a registration file: {message}"))
-    })?;
+    let value: serde_json::Value = read_json(path, "a registration file")?;
     let file: RegistrationFile = serde_json::from_value(value.clone()).map_err(|error| {
         CliError::input(
             Location::file(&name),

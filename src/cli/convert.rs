@@ -10,8 +10,9 @@ use framereg::pose::{Pose, PoseConvention, PoseError};
 use framereg_fusion::FusionModel;
 
 use super::args::ConventionArg;
-use super::csv_input::{display_name, read_text};
-use super::error::{CliError, Location};
+use super::csv_input::display_name;
+use super::error::CliError;
+use super::json_input::read_json;
 use super::output::{print, to_json};
 use super::registration_file::RegistrationFile;
 use super::report::pose_values;
@@ -151,21 +152,7 @@ pub fn run(args: &ConvertArgs) -> Result<(), CliError> {
 /// Maps `pose` through the fusion model in `path` (backwards with `inverse`).
 fn map_through_model(path: &Path, pose: &Isometry3, inverse: bool) -> Result<Isometry3, CliError> {
     let name = display_name(path);
-    let text = read_text(path)?;
-    let model: FusionModel = serde_json::from_str(&text).map_err(|error| {
-        let location = if error.line() > 0 {
-            Location::field(&name, error.line(), error.column(), "")
-        } else {
-            Location::file(&name)
-        };
-        let message = error.to_string();
-        let suffix = format!(" at line {} column {}", error.line(), error.column());
-        let message = message
-            .strip_suffix(&suffix)
-            .unwrap_or(&message)
-            .to_string();
-        CliError::input(location, format!("not a fusion model file: {message}"))
-    })?;
+    let model: FusionModel = read_json(path, "a fusion model file")?;
     if inverse {
         model.inverse_map_pose(pose).ok_or_else(|| {
             CliError::Failed(format!(

@@ -9,6 +9,7 @@ pub mod cop;
 pub mod csv_input;
 pub mod demo;
 pub mod error;
+pub mod json_input;
 pub mod ks;
 pub mod local;
 pub mod methods;

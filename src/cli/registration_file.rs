@@ -30,8 +30,9 @@ use serde::{Deserialize, Serialize};
 use framereg::core::metrics::orthogonality_defect;
 use framereg::core::{Isometry3, Matrix3, Registration, Translation3, Vector3};
 
-use super::csv_input::{display_name, read_text};
+use super::csv_input::display_name;
 use super::error::{CliError, Location};
+use super::json_input::read_json;
 
 /// The largest orthogonality defect `‖RᵀR − I‖_F` accepted for a rotation read
 /// from a file: generous enough for matrices written with 9–10 significant digits
@@ -144,21 +145,7 @@ impl RegistrationFile {
     /// not a positive finite number.
     pub fn load(path: &Path) -> Result<LoadedRegistration, CliError> {
         let name = display_name(path);
-        let text = read_text(path)?;
-        let file: RegistrationFile = serde_json::from_str(&text).map_err(|error| {
-            let location = if error.line() > 0 {
-                Location::field(&name, error.line(), error.column(), "")
-            } else {
-                Location::file(&name)
-            };
-            let message = error.to_string();
-            let suffix = format!(" at line {} column {}", error.line(), error.column());
-            let message = message
-                .strip_suffix(&suffix)
-                .unwrap_or(&message)
-                .to_string();
-            CliError::input(location, format!("not a registration file: {message}"))
-        })?;
+        let file: RegistrationFile = read_json(path, "a registration file")?;
         let target_from_source = file
             .target_from_source
             .to_isometry()
