@@ -828,10 +828,19 @@ fn convert_reports_bad_files_and_poses() {
         "0,0,0,0,0,0",
     ]);
     assert_eq!(output.status.code(), Some(1));
-    assert!(
-        stderr(&output).contains("broken.json, line 3"),
-        "{}",
-        stderr(&output)
+    assert_mentions(
+        &stderr(&output),
+        &["broken.json, line 3", "not a registration file"],
+    );
+    // A fusion model goes through the same located JSON reader.
+    let output = framereg(&["convert", "--model", p(&broken), "--pose", "0,0,0,0,0,0"]);
+    assert_eq!(output.status.code(), Some(1));
+    assert_mentions(
+        &stderr(&output),
+        &[
+            "broken.json, line 4, column 0",
+            "not a fusion model file: EOF",
+        ],
     );
 
     let missing = scratch.write("missing.json", "{\"method\": \"kabsch\"}");
