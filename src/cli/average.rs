@@ -7,7 +7,6 @@ use clap::Args;
 use serde::Serialize;
 
 use framereg::core::Matrix4;
-use framereg::pose::{Pose, PoseConvention};
 use framereg_fusion::average::{self, Average, Sample};
 
 use super::args::parse_param;
@@ -16,7 +15,7 @@ use super::error::{CliError, Location};
 use super::json_input::read_json;
 use super::output::{print, to_json, warn, write_atomically};
 use super::registration_file::{RegistrationFile, RigidTransform};
-use super::report::{fixed, matrix4};
+use super::report::{fixed, matrix4, transform_block};
 
 pub const LONG_ABOUT: &str = "\
 Average several registrations of the same frames into one rigid transform.
@@ -326,25 +325,7 @@ fn readable_report(mean: &Average, file: &AverageFile) -> String {
         file.n_inputs,
         file.inputs.join(", ")
     ));
-    out.push_str("target_from_source (world_from_robot, H(N<-R)), 4x4:\n");
-    out.push_str(&matrix4(&mean.matrix(), 9, "  "));
-    if mean.scale != 1.0 {
-        out.push_str(&format!(
-            "  (scale {} is included in the rotation block)\n",
-            mean.scale
-        ));
-    }
-    let pose = Pose::from_isometry(mean.target_from_source);
-    let values: Vec<String> = pose
-        .to_values(PoseConvention::Xyzrpy)
-        .iter()
-        .map(|v| fixed(*v, 6))
-        .collect();
-    out.push_str(&format!(
-        "\npose (xyzrpy: x, y, z mm; roll, pitch, yaw deg):\n  {}\n",
-        values.join(", ")
-    ));
-    out.push_str(&format!("scale: {}\n", mean.scale));
+    out.push_str(&transform_block(&mean.target_from_source, mean.scale));
     out.push_str(&format!(
         "\nspread of the inputs about the average:\n  rotation:    max {} deg, RMS {} deg\n  \
          translation: max {} mm, RMS {} mm\n",

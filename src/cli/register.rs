@@ -6,14 +6,13 @@ use clap::Args;
 
 use framereg::core::{Degeneracy, Frame, Registration, RegistrationError, Warning};
 use framereg::estimate::{Problem, registry};
-use framereg::pose::{Pose, PoseConvention};
 
 use super::args::parse_param;
 use super::csv_input::{PAIR_COLUMNS, PairsFile, read_pairs};
 use super::error::{CliError, Location};
 use super::output::{print, to_json, warn, write_atomically};
 use super::registration_file::RegistrationFile;
-use super::report::{Table, fixed, matrix4};
+use super::report::{Table, fixed, transform_block};
 
 /// Up to this many pairs the readable report lists every residual.
 pub const RESIDUAL_TABLE_LIMIT: usize = 20;
@@ -319,25 +318,10 @@ fn readable_report(registration: &Registration, input: &PairsFile) -> String {
         "registration: {} on {n} point pairs from {}{weighted}\n\n",
         registration.method, input.file
     ));
-    out.push_str("target_from_source (world_from_robot, H(N<-R)), 4x4:\n");
-    out.push_str(&matrix4(&registration.matrix(), 9, "  "));
-    if registration.scale != 1.0 {
-        out.push_str(&format!(
-            "  (scale {} is included in the rotation block)\n",
-            registration.scale
-        ));
-    }
-    let pose = Pose::from_isometry(registration.target_from_source);
-    let values: Vec<String> = pose
-        .to_values(PoseConvention::Xyzrpy)
-        .iter()
-        .map(|v| fixed(*v, 6))
-        .collect();
-    out.push_str(&format!(
-        "\npose (xyzrpy: x, y, z mm; roll, pitch, yaw deg):\n  {}\n",
-        values.join(", ")
+    out.push_str(&transform_block(
+        &registration.target_from_source,
+        registration.scale,
     ));
-    out.push_str(&format!("scale: {}\n", registration.scale));
     let over = if registration.inliers.is_some() {
         format!(" (over {} inliers)", registration.inlier_count())
     } else {

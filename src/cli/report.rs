@@ -1,7 +1,33 @@
 //! Human-readable report formatting: fixed-point numbers, matrices and
 //! right-aligned tables.
 
-use framereg::core::Matrix4;
+use framereg::core::{Isometry3, Matrix4, Similarity3};
+use framereg::pose::{Pose, PoseConvention};
+
+/// The transform section of a readable report (`register`, `average`): the 4×4
+/// matrix `target_from_source` with the scale folded into its rotation block, the
+/// pose in `xyzrpy`, and the scale.
+pub fn transform_block(target_from_source: &Isometry3, scale: f64) -> String {
+    let mut out = String::from("target_from_source (world_from_robot, H(N<-R)), 4x4:\n");
+    let matrix = Similarity3::from_isometry(*target_from_source, scale).to_homogeneous();
+    out.push_str(&matrix4(&matrix, 9, "  "));
+    if scale != 1.0 {
+        out.push_str(&format!(
+            "  (scale {scale} is included in the rotation block)\n"
+        ));
+    }
+    let values: Vec<String> = Pose::from_isometry(*target_from_source)
+        .to_values(PoseConvention::Xyzrpy)
+        .iter()
+        .map(|v| fixed(*v, 6))
+        .collect();
+    out.push_str(&format!(
+        "\npose (xyzrpy: x, y, z mm; roll, pitch, yaw deg):\n  {}\n",
+        values.join(", ")
+    ));
+    out.push_str(&format!("scale: {scale}\n"));
+    out
+}
 
 /// `value` with `decimals` digits after the point, never `-0.000`.
 pub fn fixed(value: f64, decimals: usize) -> String {
