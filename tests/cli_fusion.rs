@@ -313,6 +313,44 @@ fn bad_weights_and_methods_are_usage_errors_without_output() {
     fs::remove_dir_all(&dir).unwrap();
 }
 
+/// `average` and `local` refuse an `-o` that is one of their inputs, and
+/// `average` two inputs that are both standard input: usage errors, the input
+/// left as it was.
+#[test]
+fn output_over_an_input_and_stdin_twice_are_refused() {
+    let dir = scratch("overwrite");
+    let a = registration(&dir, "a", 5.0, [1.0, 2.0, 3.0]);
+    let b = registration(&dir, "b", 6.0, [1.0, 2.0, 3.0]);
+    let before = fs::read_to_string(&b).unwrap();
+    let out = run(&["average", path(&a), path(&b), "-o", path(&b)]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("would overwrite the input file of REGISTRATION 2"),
+        "{}",
+        stderr(&out)
+    );
+    assert_eq!(fs::read_to_string(&b).unwrap(), before);
+    let out = run(&["average", "-", "-"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("REGISTRATION 1 and REGISTRATION 2 cannot both read standard input"),
+        "{}",
+        stderr(&out)
+    );
+    let pairs = dir.join("pairs.csv");
+    write_pairs(&pairs, 10.0, [0.0, 0.0, 0.0], 12);
+    let before = fs::read_to_string(&pairs).unwrap();
+    let out = run(&["local", path(&pairs), "--zones", "1", "-o", path(&pairs)]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("would overwrite the input file of PAIRS"),
+        "{}",
+        stderr(&out)
+    );
+    assert_eq!(fs::read_to_string(&pairs).unwrap(), before);
+    fs::remove_dir_all(&dir).unwrap();
+}
+
 #[test]
 fn malformed_files_are_named() {
     let dir = scratch("malformed");

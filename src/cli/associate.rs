@@ -16,8 +16,9 @@ use framereg_acquire::{AcquireError, Stream};
 use super::args::{parse_finite, parse_non_negative};
 use super::csv_input::{display_name, read_text};
 use super::error::CliError;
+use super::output::check_files;
 use super::output::{print, to_json, warn, write_atomically};
-use super::pairs::{check_files, pairs_csv};
+use super::pairs::pairs_csv;
 use super::report::rounded;
 
 /// At most this many dropped samples get a warning line of their own; the rest
@@ -204,7 +205,7 @@ fn other(stream: Stream) -> Stream {
 pub fn run(args: &AssociateArgs) -> Result<(), CliError> {
     check_files(
         &[("EST", &args.estimate), ("REF", &args.reference)],
-        &args.output,
+        Some(&args.output),
     )?;
     let format = TrajectoryFormat::from(args.format);
     if format == TrajectoryFormat::Kitti {

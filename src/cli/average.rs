@@ -13,7 +13,7 @@ use super::args::parse_param;
 use super::csv_input::display_name;
 use super::error::{CliError, Location};
 use super::json_input::read_json;
-use super::output::{print, to_json, warn, write_atomically};
+use super::output::{check_files, print, to_json, warn, write_atomically};
 use super::registration_file::{RegistrationFile, RigidTransform};
 use super::report::{fixed, matrix4, transform_block};
 
@@ -146,26 +146,15 @@ struct AverageFile {
 /// parameter, bad weights (usage errors), a failed average, or an unwritable
 /// output file.
 pub fn run(args: &AverageArgs) -> Result<(), CliError> {
-    let stdin_count = args
-        .registrations
+    let labels: Vec<String> = (1..=args.registrations.len())
+        .map(|k| format!("REGISTRATION {k}"))
+        .collect();
+    let inputs: Vec<(&str, &Path)> = labels
         .iter()
-        .filter(|p| p.as_os_str() == "-")
-        .count();
-    if stdin_count > 1 {
-        return Err(CliError::usage(
-            "standard input (`-`) can be named only once",
-        ));
-    }
-    if let Some(output) = args.output.as_ref().filter(|output| {
-        args.registrations
-            .iter()
-            .any(|input| same_file(input, output))
-    }) {
-        return Err(CliError::usage(format!(
-            "-o {} would overwrite an input file; choose another output file",
-            output.display()
-        )));
-    }
+        .map(String::as_str)
+        .zip(args.registrations.iter().map(PathBuf::as_path))
+        .collect();
+    check_files(&inputs, args.output.as_deref())?;
     let averager = average::create(&args.method, &args.params).map_err(CliError::from)?;
     if let Some(weights) = args
         .weights
@@ -238,10 +227,6 @@ pub fn run(args: &AverageArgs) -> Result<(), CliError> {
         print(&report)?;
     }
     Ok(())
-}
-
-fn same_file(a: &Path, b: &Path) -> bool {
-    matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y)
 }
 
 /// The rows of a 4×4 matrix.

@@ -14,7 +14,7 @@ use framereg_fusion::local::{LocalConfig, LocalRegistrations, QueryMode, ZoneCou
 use super::args::parse_param;
 use super::csv_input::read_pairs;
 use super::error::CliError;
-use super::output::{print, to_json, warn, write_atomically};
+use super::output::{check_files, print, to_json, warn, write_atomically};
 use super::report::{Table, fixed};
 
 pub const LONG_ABOUT: &str = "\
@@ -109,16 +109,7 @@ struct SummaryJson {
 /// Bad input (located), an unknown method or parameter, a failed fit, or an
 /// unwritable model file.
 pub fn run(args: &LocalArgs) -> Result<(), CliError> {
-    let same = match (args.pairs.canonicalize(), args.output.canonicalize()) {
-        (Ok(a), Ok(b)) => a == b,
-        _ => false,
-    };
-    if same {
-        return Err(CliError::usage(format!(
-            "-o {} would overwrite the input file; choose another output file",
-            args.output.display()
-        )));
-    }
+    check_files(&[("PAIRS", &args.pairs)], Some(&args.output))?;
     let input = read_pairs(&args.pairs)?;
     let estimator = registry::create(&args.method, &args.params).map_err(|e| match e {
         RegistrationError::UnknownMethod { .. } | RegistrationError::InvalidParameter { .. } => {

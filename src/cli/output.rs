@@ -13,6 +13,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use serde::Serialize;
 
+use super::csv_input::is_stdin;
 use super::error::CliError;
 
 /// Renders `value` as pretty-printed JSON with a final newline.
@@ -55,6 +56,38 @@ pub fn warn(messages: &[String]) {
         // Nothing sensible can be done when standard error is gone.
         let _ = writeln!(stderr, "warning: {message}");
     }
+}
+
+/// A usage error when `-o` names one of the input files (the same file after
+/// resolving links and relative paths; an output that does not exist yet is
+/// none), or when two inputs are both standard input. Each input comes with the
+/// argument that named it (`--robot`, `PAIRS`), for the message. Every command
+/// that reads files and writes `-o` checks here first, so that nothing is read
+/// before a refusal.
+pub fn check_files(inputs: &[(&str, &Path)], output: Option<&Path>) -> Result<(), CliError> {
+    let stdin: Vec<&str> = inputs
+        .iter()
+        .filter(|(_, path)| is_stdin(path))
+        .map(|(flag, _)| *flag)
+        .collect();
+    if stdin.len() > 1 {
+        return Err(CliError::usage(format!(
+            "{} cannot both read standard input (`-`); name a file for one of them",
+            stdin.join(" and ")
+        )));
+    }
+    let Some((output, Ok(out))) = output.map(|output| (output, output.canonicalize())) else {
+        return Ok(());
+    };
+    for (flag, path) in inputs {
+        if path.canonicalize().is_ok_and(|p| p == out) {
+            return Err(CliError::usage(format!(
+                "-o {} would overwrite the input file of {flag}; choose another output file",
+                output.display()
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// Writes `contents` to `path` atomically (temporary file in the same directory,

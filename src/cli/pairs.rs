@@ -15,9 +15,9 @@ use framereg_acquire::tool_pose::{
 };
 
 use super::args::ConventionArg;
-use super::csv_input::{PAIR_COLUMNS, display_name, is_stdin, read_text};
+use super::csv_input::{PAIR_COLUMNS, display_name, read_text};
 use super::error::CliError;
-use super::output::{print, to_json, warn, write_atomically};
+use super::output::{check_files, print, to_json, warn, write_atomically};
 use super::report::{Table, fixed, pose_values};
 
 /// Up to this many pairs the readable report lists every pair.
@@ -131,34 +131,6 @@ pub fn pairs_csv(pairs: &[PointPair]) -> String {
     out
 }
 
-/// A usage error when `-o` names one of the input files, or when two inputs
-/// are both standard input.
-pub fn check_files(inputs: &[(&str, &Path)], output: &Path) -> Result<(), CliError> {
-    let stdin: Vec<&str> = inputs
-        .iter()
-        .filter(|(_, path)| is_stdin(path))
-        .map(|(flag, _)| *flag)
-        .collect();
-    if stdin.len() > 1 {
-        return Err(CliError::usage(format!(
-            "{} cannot both read standard input (`-`); name a file for one of them",
-            stdin.join(" and ")
-        )));
-    }
-    let Ok(out) = output.canonicalize() else {
-        return Ok(());
-    };
-    for (flag, path) in inputs {
-        if path.canonicalize().is_ok_and(|p| p == out) {
-            return Err(CliError::usage(format!(
-                "-o {} would overwrite the input file {flag}; choose another output file",
-                output.display()
-            )));
-        }
-    }
-    Ok(())
-}
-
 #[derive(Debug, Serialize)]
 struct PairJson<'a> {
     id: Option<&'a str>,
@@ -189,7 +161,7 @@ struct PairsJson<'a> {
 pub fn run(args: &PairsArgs) -> Result<(), CliError> {
     check_files(
         &[("--robot", &args.robot), ("--world", &args.world)],
-        &args.output,
+        Some(&args.output),
     )?;
     let convention = args.convention.convention();
     let robot_name = display_name(&args.robot);

@@ -1,6 +1,6 @@
 //! `framereg register`: estimate a registration from a CSV file of point pairs.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use clap::Args;
 
@@ -10,7 +10,7 @@ use framereg::estimate::{Problem, registry};
 use super::args::parse_param;
 use super::csv_input::{PAIR_COLUMNS, PairsFile, read_pairs};
 use super::error::{CliError, Location};
-use super::output::{print, to_json, warn, write_atomically};
+use super::output::{check_files, print, to_json, warn, write_atomically};
 use super::registration_file::RegistrationFile;
 use super::report::{Table, fixed, transform_block};
 
@@ -100,9 +100,7 @@ pub struct RegisterArgs {
 /// Bad input (with file, line and column), an unknown method or parameter, a
 /// failed estimate (with pair indices and lines), or an unwritable output file.
 pub fn run(args: &RegisterArgs) -> Result<(), CliError> {
-    if let Some(output) = &args.output {
-        refuse_to_overwrite_input(&args.pairs, output)?;
-    }
+    check_files(&[("PAIRS", &args.pairs)], args.output.as_deref())?;
     let input = read_pairs(&args.pairs)?;
     let estimator = registry::create(&args.method, &args.params).map_err(|e| match e {
         RegistrationError::UnknownMethod { .. } | RegistrationError::InvalidParameter { .. } => {
@@ -147,21 +145,6 @@ pub fn run(args: &RegisterArgs) -> Result<(), CliError> {
             report.push_str(&format!("\nJSON written to {}\n", path.display()));
         }
         print(&report)?;
-    }
-    Ok(())
-}
-
-/// A usage error when `-o` names the input file itself.
-fn refuse_to_overwrite_input(input: &Path, output: &Path) -> Result<(), CliError> {
-    let same = match (input.canonicalize(), output.canonicalize()) {
-        (Ok(a), Ok(b)) => a == b,
-        _ => false,
-    };
-    if same {
-        return Err(CliError::usage(format!(
-            "-o {} would overwrite the input file; choose another output file",
-            output.display()
-        )));
     }
     Ok(())
 }
