@@ -25,6 +25,24 @@ pub(crate) fn check_finite(data: &[f64], what: &'static str) -> Result<(), Stats
     }
 }
 
+/// Rejects the arguments of a one-sample distribution of the statistic `D_n`
+/// (Kolmogorov's and Smirnov's): a sample size of 0, or a NaN statistic.
+pub(crate) fn check_statistic(n: u64, d: f64) -> Result<(), StatsError> {
+    if n == 0 {
+        return Err(StatsError::InvalidParameter {
+            name: "n",
+            reason: "the sample size must be at least 1, got 0".to_string(),
+        });
+    }
+    if d.is_nan() {
+        return Err(StatsError::InvalidParameter {
+            name: "d",
+            reason: "must be a number, got NaN".to_string(),
+        });
+    }
+    Ok(())
+}
+
 /// Rejects two samples of different lengths.
 pub(crate) fn check_same_length(a: &[f64], b: &[f64]) -> Result<(), StatsError> {
     if a.len() == b.len() {

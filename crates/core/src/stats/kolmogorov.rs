@@ -15,6 +15,7 @@
 
 use super::StatsError;
 use super::durbin::kolmogorov_cdf_durbin;
+use super::input::check_statistic;
 use super::pelz_good::kolmogorov_cdf_pelz_good;
 use super::pomeranz::kolmogorov_cdf_pomeranz;
 use super::smirnov::smirnov;
@@ -72,18 +73,7 @@ use super::smirnov::smirnov;
 /// # Ok::<(), framereg_core::stats::StatsError>(())
 /// ```
 pub fn kstwo_sf(n: u64, d: f64) -> Result<f64, StatsError> {
-    if n == 0 {
-        return Err(StatsError::InvalidParameter {
-            name: "n",
-            reason: "the sample size must be at least 1, got 0".to_string(),
-        });
-    }
-    if d.is_nan() {
-        return Err(StatsError::InvalidParameter {
-            name: "d",
-            reason: "must be a number, got NaN".to_string(),
-        });
-    }
+    check_statistic(n, d)?;
     Ok(kolmogorov_sf(n, d))
 }
 

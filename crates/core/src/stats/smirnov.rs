@@ -27,6 +27,7 @@
 
 use super::StatsError;
 use super::dd::Dd;
+use super::input::check_statistic;
 
 /// `log(2^-1075)`: `exp` of anything below is zero (cephes `MINLOG`).
 const MIN_LOG: f64 = -7.451_332_191_019_412e2;
@@ -65,18 +66,7 @@ const MAX_COMPUTE_N: u64 = 1_000_000;
 /// # Ok::<(), framereg_core::stats::StatsError>(())
 /// ```
 pub fn smirnov_sf(n: u64, d: f64) -> Result<f64, StatsError> {
-    if n == 0 {
-        return Err(StatsError::InvalidParameter {
-            name: "n",
-            reason: "the sample size must be at least 1, got 0".to_string(),
-        });
-    }
-    if d.is_nan() {
-        return Err(StatsError::InvalidParameter {
-            name: "d",
-            reason: "must be a number, got NaN".to_string(),
-        });
-    }
+    check_statistic(n, d)?;
     Ok(smirnov(n, d.clamp(0.0, 1.0)))
 }
 
