@@ -16,9 +16,13 @@
 //! [`SignedSvd::new`] is a one-sided (Hestenes 1958) Jacobi SVD of the 3×3 `H`,
 //! started from a power-iteration estimate of the right singular vectors:
 //!
-//! 1. `H` is scaled by a power of two so that its largest entry lies in [1, 2)
-//!    (exact: the result does not depend on the unit, and nothing can overflow or
-//!    underflow on the way).
+//! 1. Unless its largest entry already lies within `2^±60` (every `H` of sensible
+//!    units: a million pairs of micrometre coordinates give about 2⁵⁸), `H` is
+//!    scaled by a power of two so that its largest entry lies in [1, 2). Either
+//!    way nothing can overflow or underflow on the way, and scaling by a power of
+//!    two is exact: the result does not depend on the unit. (Testing the range is
+//!    a predictable branch; the scaling itself would put its reduction, exponent
+//!    arithmetic and products on the critical path, about 13 ns.)
 //! 2. **Start.** `v₁` is the dominant eigenvector of `G = HᵀH` and `v₃` that of its
 //!    adjugate `det(G) G⁻¹` (whose dominant eigenvalue `σ₁²σ₂²` belongs to the
 //!    smallest singular value; for a rank-2 `H` it is exactly of rank 1), both by
@@ -117,17 +121,24 @@ const SMALL_ANGLE: f64 = 1e-5;
 /// the pairs it disturbs are rotated after it.) This saves the sweep that would
 /// only check.
 const CONVERGED_SINE: f64 = 1e-8;
-/// After scaling, `σ₁ ≥ 1`; a column product below this is treated as zero
-/// (its rotation could only move vectors belonging to singular values below
-/// 1e-150 σ₁, and its squares would underflow).
+/// A column product below this is treated as zero: a pair `bᵢ, bⱼ` that is not
+/// orthogonal to working precision with `|bᵢ·bⱼ|` below it has a column shorter
+/// than 1e-67 (below 1e-48 σ₁, as `σ₁ ≥ 2⁻⁶⁰` after the range check), whose
+/// rotation changes nothing that matters, and the squares would underflow.
 const NEGLIGIBLE: f64 = 1e-150;
 /// `u₂` is taken from `b₂` orthogonalised against `b₁` when what is left has at
 /// least this fraction of `|b₂|²` (i.e. 1e-12 of its length, far above the 1e-16
 /// of rounding); less is a rank-1 `H`, and any `u₂ ⟂ u₁` is optimal.
 const RELIABLE_DIRECTION: f64 = 1e-24;
 /// `|b₂|²` above which the cross-product assembly of `U` is used: `|b₁ × b₂|²`
-/// then stays a normal number (`|b₁|² ≥ 1` after scaling).
+/// then stays a normal number (`|b₁|² = σ₁² ≥ 2⁻¹²⁰` after the range check).
 const WELL_SCALED: f64 = 1e-200;
+/// Largest entries in `[1 / UNSCALED_RANGE, UNSCALED_RANGE)` are decomposed as
+/// they are, others are first scaled into [1, 2) ([`SignedSvd::new`], step 1 of
+/// the module docs). Every product the kernel forms then stays far inside the
+/// normal range: Gram entries below 2¹³⁰, products of two of them below 2²⁶⁰
+/// (the adjugate, `|b₁ × b₂|²`), and nothing that matters below 2⁻¹²⁰ · 1e-150.
+const UNSCALED_RANGE: f64 = (1u64 << 60) as f64;
 /// Squarings of the power iteration of the start (the 2⁷ = 128th power).
 const SQUARINGS: usize = 7;
 
@@ -203,14 +214,24 @@ impl SignedSvd {
         if largest == 0.0 {
             return identity;
         }
-        // Two factors, each a normal number: their product may not be.
-        let (exponent, [first, second]) = normalising_power_of_two(largest);
         let mut h: Columns = [[0.0; 3]; 3];
-        for c in 0..3 {
-            for r in 0..3 {
-                h[c][r] = x[3 * c + r] * first * second;
+        let exponent = if (1.0 / UNSCALED_RANGE..UNSCALED_RANGE).contains(&largest) {
+            for c in 0..3 {
+                for r in 0..3 {
+                    h[c][r] = x[3 * c + r];
+                }
             }
-        }
+            0
+        } else {
+            // Two factors, each a normal number: their product may not be.
+            let (exponent, [first, second]) = normalising_power_of_two(largest);
+            for c in 0..3 {
+                for r in 0..3 {
+                    h[c][r] = x[3 * c + r] * first * second;
+                }
+            }
+            exponent
+        };
 
         // Start from V₀ close to the right singular vectors; B = H V₀.
         let (mut v, mut b) = start(&h);
@@ -550,38 +571,43 @@ fn start(h: &Columns) -> (Columns, Columns) {
         combine(h, &GENERIC_TURN[1]),
         combine(h, &GENERIC_TURN[2]),
     ];
-    let basis = start_basis(&turned);
-    let third = 1.0 / 3.0;
+    let (basis, lengths) = start_basis(&turned);
+    let factor = lengths.map(|inverse_length| inverse_length * (1.0 / 3.0));
     let v = [
-        scale(&combine(&GENERIC_TURN, &basis[0]), third),
-        scale(&combine(&GENERIC_TURN, &basis[1]), third),
-        scale(&combine(&GENERIC_TURN, &basis[2]), third),
+        scale(&combine(&GENERIC_TURN, &basis[0]), factor[0]),
+        scale(&combine(&GENERIC_TURN, &basis[1]), factor[1]),
+        scale(&combine(&GENERIC_TURN, &basis[2]), factor[2]),
     ];
     let b = [
-        scale(&combine(&turned, &basis[0]), third),
-        scale(&combine(&turned, &basis[1]), third),
-        scale(&combine(&turned, &basis[2]), third),
+        scale(&combine(&turned, &basis[0]), factor[0]),
+        scale(&combine(&turned, &basis[1]), factor[1]),
+        scale(&combine(&turned, &basis[2]), factor[2]),
     ];
     (v, b)
 }
 
-/// A right-handed orthonormal basis `[v₁, v₂, v₃]` close to the right singular
-/// vectors of `H` (the columns `h`): the start of the Jacobi sweeps.
+/// A right-handed orthogonal basis close to the right singular vectors of `H`
+/// (the columns `h`), the start of the Jacobi sweeps, with the reciprocal lengths
+/// of its columns: `[v₁, v₂, v₃]` is the basis times the lengths.
+///
+/// The columns are returned unnormalised so that the caller's products with them
+/// run while the square roots of their lengths are still being taken (about 6 ns
+/// off the critical path); it scales the products instead.
 ///
 /// `v₁` is the dominant eigenvector of `G = HᵀH` and `v₃` the dominant eigenvector
 /// of its adjugate `adj G = det(G) G⁻¹` (eigenvalues `λ₂λ₃, λ₁λ₃, λ₁λ₂`, so its
 /// dominant one belongs to the *smallest* singular value, and for a rank-2 `H`
 /// it is exactly of rank 1), both by power iteration: the largest column of the
 /// 128th power, by seven squarings. The two iterations run side by side. Each
-/// matrix is first scaled by a power of two so that the 128th power neither
+/// matrix is first scaled to unit trace so that the 128th power neither
 /// overflows nor underflows (see below). `v₂ = (y × x)/|y × x|` for the two powers'
 /// columns `x` and `y` (the direction of `y` orthogonalised against `x`, crossed
-/// with `x`), and `v₃ = v₁ × v₂`.
+/// with `x`), and `v₃ ∝ x × (y × x)`.
 ///
 /// Squaring `HᵀH` loses accuracy, but this only saves sweeps: the sweeps that
 /// follow work on `H V₀` itself.
 #[inline(always)]
-fn start_basis(h: &Columns) -> Columns {
+fn start_basis(h: &Columns) -> (Columns, [f64; 3]) {
     // Upper triangles of symmetric matrices: 00, 01, 02, 11, 12, 22.
     let gram = [
         dot(&h[0], &h[0]),
@@ -600,13 +626,16 @@ fn start_basis(h: &Columns) -> Columns {
         b * c - a * e,
         a * d - b * b,
     ];
-    // A power of two putting the trace in [1, 2): the largest eigenvalue is then in
-    // [1/3, 2), and its 128th power in [1e-62, 1e39].
+    // Scaled to unit trace: the largest eigenvalue is then in [1/3, 1], and its
+    // 128th power in [1e-61, 1]. A reciprocal, not a power of two: a start need
+    // not be exact, and the division is shorter on the critical path than the
+    // exponent arithmetic (about 5 ns). A trace so small that its reciprocal
+    // overflows (the adjugate of a rank-1 `H`) gives a non-finite power, which
+    // the completion below handles.
     let scale_of = |m: &[f64; 6]| {
         let trace = m[0] + m[3] + m[5];
         if trace > 0.0 && trace.is_finite() {
-            let (_, [first, second]) = normalising_power_of_two(trace);
-            first * second
+            1.0 / trace
         } else {
             0.0
         }
@@ -644,24 +673,29 @@ fn start_basis(h: &Columns) -> Columns {
     };
     let ((x, nx), (y, ny)) = (largest_column(0), largest_column(1));
     if !(nx > 0.0 && nx.is_finite()) {
-        return [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+        return (
+            [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            [1.0; 3],
+        );
     }
-    // v₂ ∝ y × x (y orthogonalised against x, crossed with x): then v₁ and v₂ are
-    // normalised independently (two roots and two divisions in parallel, not one
-    // after the other) and v₃ = v₁ × v₂. `|y × x|² > |x|² |y|² / 4` is `y` at least
-    // 30° from `x`; with the scaling above the products stay normal.
+    // v₂ ∝ w = y × x (y orthogonalised against x, crossed with x) and v₃ ∝ x × w:
+    // the three lengths come from two roots and two divisions in parallel, not one
+    // after the other. `|y × x|² > |x|² |y|² / 4` is `y` at least 30° from `x`;
+    // with the scaling above the products stay normal.
     let w = cross(&y, &x);
     let nw = dot(&w, &w);
     if ny > 0.0 && ny.is_finite() && nw > 0.25 * (nx * ny) {
-        let v1 = scale(&x, nx.sqrt() * (1.0 / nx));
-        let v2 = scale(&w, nw.sqrt() * (1.0 / nw));
-        return [v1, v2, cross(&v1, &v2)];
+        let (inverse_x, inverse_w) = (nx.sqrt() * (1.0 / nx), nw.sqrt() * (1.0 / nw));
+        return (
+            [x, w, cross(&x, &w)],
+            [inverse_x, inverse_w, inverse_x * inverse_w],
+        );
     }
     // y (nearly) along x happens only when the adjugate vanishes (rank 1) or the
     // start is meaningless anyway: then any completion.
     let v1 = scale(&x, nx.sqrt() * (1.0 / nx));
     let v3 = any_unit_orthogonal_to(&v1);
-    [v1, cross(&v3, &v1), v3]
+    ([v1, cross(&v3, &v1), v3], [1.0; 3])
 }
 
 /// Sorts the columns of `B` by decreasing norm, applying the same permutation to
@@ -813,7 +847,8 @@ mod tests {
             [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.0]],
             [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
         ] {
-            let v = matrix_from_columns(&start_basis(&h));
+            let (basis, lengths) = start_basis(&h);
+            let v = matrix_from_columns(&[0, 1, 2].map(|k| scale(&basis[k], lengths[k])));
             assert!(
                 (v.transpose() * v - Matrix3::identity()).norm() < 1e-15,
                 "{v}"
