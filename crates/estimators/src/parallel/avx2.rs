@@ -1,36 +1,43 @@
 //! The block loop on four `f64` at a time (AVX2, x86-64-v3), run when the CPU has
 //! it ([`InnerLoop::detect`](super::block::InnerLoop::detect)).
 //!
-//! Each pair is read as two overlapping vectors of its six coordinates less the
-//! reference point, `u = [dx, dy, dz, ex]` and `v = [dz, ex, ey, ez]`, and every
-//! sum of [`PackedSums`] is a lane of one of these vector sums (`w` the weight,
-//! 1 when unweighted, `e_x` etc. broadcast to all four lanes):
+//! Each pair is read as a vector of four and a vector of two of its six
+//! coordinates less the reference point, `u = [dx, dy, dz, ex]` and
+//! `c = [ey, ez]` (the 48 bytes of a pair as one 32-byte and one 16-byte load),
+//! and every sum of [`PackedSums`] is a lane of one of these vector sums (`w` the
+//! weight, 1 when unweighted, `e_x` etc. broadcast to every lane):
 //!
 //! | vector sum          | lanes read                                   |
 //! |---------------------|----------------------------------------------|
-//! | `Σ w u`, `Σ w v`    | `a`, `b`; `c` (lanes 2, 3)                   |
+//! | `Σ w u`, `Σ w c`    | `a`, `b`; `c`                                |
 //! | `Σ (w u) e_x`       | `ex_d` (0, 1), `dz_ex` (2)                   |
 //! | `Σ (w u) e_y`       | `ey_d` (0, 1), `dz_e[0]` (2)                 |
 //! | `Σ (w u) e_z`       | `ez_d` (0, 1), `dz_e[1]` (2)                 |
 //! | `Σ (w u) u`         | `aa` (0, 1), `bb` (2, 3)                     |
 //! | `Σ (w u) d_y`       | `dx_dy` (0)                                  |
 //! | `Σ (w u) d_z`       | `d_dz` (0, 1)                                |
-//! | `Σ (w v) e_x`       | `ex_e` (2, 3)                                |
-//! | `Σ (w v) e_z`       | `ey_ez` (2)                                  |
-//! | `Σ (w v) v`         | `cc` (2, 3)                                  |
+//! | `Σ (w c) e_x`       | `ex_e`                                       |
+//! | `Σ (w c) e_z`       | `ey_ez` (0)                                  |
+//! | `Σ (w c) c`         | `cc`                                         |
 //!
 //! Each lane that [`PackedSums::cross`] and [`PackedSums::full`] read is the same
 //! product, taken the same way round, as in the [portable](super::portable) loop,
 //! and the pairs are summed in the same order, so both loops give the same bits.
-//! (The three lanes documented as not read hold other products here.) The rigid fit's loop keeps five running
-//! vectors and costs about 15 instructions a pair, against about 25 for the
-//! portable one.
+//! (The three lanes documented as not read hold other products here.) The rigid
+//! fit's loop keeps four running vectors of four and one of two, and costs about
+//! 15 instructions a pair, against about 25 for the portable one.
+//!
+//! The two loads do not overlap on purpose. An earlier layout read
+//! `v = [dz, ex, ey, ez]` beside `u`; the compiler then loaded only half of `u`
+//! and took its upper half from `v` with a lane insert, a fourth lane-crossing
+//! shuffle a pair beside the three broadcasts, all on the one port that also
+//! adds: 1.8 instead of 1.6 ns a pair at 32 pairs (measured on the 2-core Xeon).
 
 use std::arch::x86_64::_MM_HINT_T0;
 
 use framereg_core::PointPair;
 use pulp::x86::V3;
-use pulp::{NullaryFnOnce, cast, f64x4};
+use pulp::{NullaryFnOnce, cast, f64x2, f64x4};
 
 use super::Pass;
 use super::block::{PackedSums, weights_for_loop};
@@ -84,15 +91,18 @@ impl<const WEIGHTED: bool, const NORM: bool, const SCATTER: bool> NullaryFnOnce
         } = self;
         let add = |a, b| simd.add_f64x4(a, b);
         let mul = |a, b| simd.mul_f64x4(a, b);
+        let add2 = |a: f64x2, b: f64x2| -> f64x2 { cast(simd.sse2._mm_add_pd(cast(a), cast(b))) };
+        let mul2 = |a: f64x2, b: f64x2| -> f64x2 { cast(simd.sse2._mm_mul_pd(cast(a), cast(b))) };
         let lane = Lanes(simd);
         let r = &pass.references;
         let reference_u = f64x4(r.source.x, r.source.y, r.source.z, r.target.x);
-        let reference_v = f64x4(r.source.z, r.target.x, r.target.y, r.target.z);
+        let reference_c = f64x2(r.target.y, r.target.z);
         let zero = simd.splat_f64x4(0.0);
-        let (mut sum_u, mut sum_v) = (zero, zero);
+        let zero2 = f64x2(0.0, 0.0);
+        let (mut sum_u, mut sum_c) = (zero, zero2);
         let (mut u_ex, mut u_ey, mut u_ez) = (zero, zero, zero);
         let (mut u_u, mut u_dy, mut u_dz) = (zero, zero, zero);
-        let (mut v_ex, mut v_ez, mut v_v) = (zero, zero, zero);
+        let (mut c_ex, mut c_ez, mut c_c) = (zero2, zero2, zero2);
         let mut w_sum = 0.0;
         let weights = weights_for_loop::<WEIGHTED>(weights, pairs.len());
         for (index, pair) in pairs.iter().enumerate() {
@@ -101,18 +111,24 @@ impl<const WEIGHTED: bool, const NORM: bool, const SCATTER: bool> NullaryFnOnce
             simd.sse._mm_prefetch::<_MM_HINT_T0>(ahead.cast::<i8>());
             let (s, t) = (&pair.source, &pair.target);
             let u = simd.sub_f64x4(f64x4(s.x, s.y, s.z, t.x), reference_u);
-            let v = simd.sub_f64x4(f64x4(s.z, t.x, t.y, t.z), reference_v);
-            let (wu, wv) = if WEIGHTED {
+            let c: f64x2 = cast(
+                simd.sse2
+                    ._mm_sub_pd(cast(f64x2(t.y, t.z)), cast(reference_c)),
+            );
+            let (wu, wc) = if WEIGHTED {
                 let w = weights[index];
                 w_sum += w;
-                let w = simd.splat_f64x4(w);
-                (mul(u, w), mul(v, w))
+                (mul(u, simd.splat_f64x4(w)), mul2(c, f64x2(w, w)))
             } else {
-                (u, v)
+                (u, c)
             };
             sum_u = add(sum_u, wu);
-            sum_v = add(sum_v, wv);
-            let (ex, ey, ez) = (lane.broadcast3(u), lane.broadcast2(v), lane.broadcast3(v));
+            sum_c = add2(sum_c, wc);
+            let (ex, ey, ez) = (
+                lane.broadcast3(u),
+                lane.broadcast_low(c),
+                lane.broadcast_high(c),
+            );
             u_ex = add(u_ex, mul(wu, ex));
             u_ey = add(u_ey, mul(wu, ey));
             u_ez = add(u_ez, mul(wu, ez));
@@ -123,18 +139,19 @@ impl<const WEIGHTED: bool, const NORM: bool, const SCATTER: bool> NullaryFnOnce
                 let (dy, dz) = (lane.broadcast1(u), lane.broadcast2(u));
                 u_dy = add(u_dy, mul(wu, dy));
                 u_dz = add(u_dz, mul(wu, dz));
-                v_ex = add(v_ex, mul(wv, ex));
-                v_ez = add(v_ez, mul(wv, ez));
-                v_v = add(v_v, mul(wv, v));
+                c_ex = add2(c_ex, mul2(wc, lane.low(ex)));
+                c_ez = add2(c_ez, mul2(wc, lane.low(ez)));
+                c_c = add2(c_c, mul2(wc, c));
             }
         }
         let low = |x: f64x4| [x.0, x.1];
         let high = |x: f64x4| [x.2, x.3];
+        let pair = |x: f64x2| [x.0, x.1];
         PackedSums {
             w: if WEIGHTED { w_sum } else { pairs.len() as f64 },
             a: low(sum_u),
             b: high(sum_u),
-            c: high(sum_v),
+            c: pair(sum_c),
             ex_d: low(u_ex),
             ey_d: low(u_ey),
             ez_d: low(u_ez),
@@ -144,9 +161,9 @@ impl<const WEIGHTED: bool, const NORM: bool, const SCATTER: bool> NullaryFnOnce
             bb: high(u_u),
             dx_dy: low(u_dy),
             d_dz: low(u_dz),
-            ex_e: high(v_ex),
-            ey_ez: high(v_ez),
-            cc: high(v_v),
+            ex_e: pair(c_ex),
+            ey_ez: pair(c_ez),
+            cc: pair(c_c),
         }
     }
 }
@@ -172,5 +189,24 @@ impl Lanes {
     #[inline(always)]
     fn broadcast3(self, x: f64x4) -> f64x4 {
         cast(self.0.avx2._mm256_permute4x64_pd::<0b11_11_11_11>(cast(x)))
+    }
+
+    /// Lane 0 of a pair in all four lanes.
+    #[inline(always)]
+    fn broadcast_low(self, x: f64x2) -> f64x4 {
+        cast(self.0.avx2._mm256_broadcastsd_pd(cast(x)))
+    }
+
+    /// Lane 1 of a pair in all four lanes.
+    #[inline(always)]
+    fn broadcast_high(self, x: f64x2) -> f64x4 {
+        let wide = self.0.avx._mm256_castpd128_pd256(cast(x));
+        cast(self.0.avx2._mm256_permute4x64_pd::<0b01_01_01_01>(wide))
+    }
+
+    /// The lower two lanes (no instruction: the low half of the register).
+    #[inline(always)]
+    fn low(self, x: f64x4) -> f64x2 {
+        cast(self.0.avx._mm256_castpd256_pd128(cast(x)))
     }
 }
