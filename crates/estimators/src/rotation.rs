@@ -78,9 +78,9 @@
 //! whose two smallest singular values nearly tie. On noiseless data the truth is
 //! recovered to a few ulps; `RᵀR = I` and `det R = 1` to rounding, whatever `H` is.
 //! Measured (`tests/accuracy.rs`): over 2·10⁴ random matrices the rotation agrees
-//! with nalgebra's SVD-based one within `3.7e-15 · σ₁/(σ₂ + σ₃)` (5.5e-13 at
+//! with nalgebra's SVD-based one within `3.8e-15 · σ₁/(σ₂ + σ₃)` (5.3e-13 at
 //! worst, on an ill-conditioned matrix) and the singular values within `1.3e-15 σ₁`;
-//! noiseless point clouds give the true rotation within 2.8e-15 rad; the
+//! noiseless point clouds give the true rotation within 3.2e-15 rad; the
 //! orthogonality defect `‖RᵀR − I‖` stays below 3.3e-15.
 //!
 //! # Speed
@@ -184,6 +184,15 @@ impl SignedSvd {
     /// assert!((svd.v.determinant() - 1.0).abs() < 1e-14);
     /// ```
     pub fn new(matrix: &Matrix3) -> Self {
+        Self::decompose(matrix)
+    }
+
+    /// [`new`](Self::new), inlined into [`best_rotation`] so that the factors go
+    /// straight into `U Vᵀ` instead of through a returned struct in memory
+    /// (measured: about 3 ns of the 32-pair rigid fit; inlining
+    /// [`best_rotation`] in turn into the fits was slower).
+    #[inline(always)]
+    fn decompose(matrix: &Matrix3) -> Self {
         let identity = Self {
             u: Matrix3::identity(),
             signed_singular_values: [0.0; 3],
@@ -445,7 +454,7 @@ impl RotationFit {
 /// assert_eq!(fit.determinant_sign, 1.0);
 /// ```
 pub fn best_rotation(cross_covariance: &Matrix3) -> RotationFit {
-    RotationFit::from_svd(&SignedSvd::new(cross_covariance))
+    RotationFit::from_svd(&SignedSvd::decompose(cross_covariance))
 }
 
 /// Makes columns `I < J` of `B` orthogonal by a plane rotation (one Jacobi step),
@@ -821,6 +830,28 @@ mod tests {
             assert!((1.0..2.0).contains(&scaled), "{x}: {scaled}");
             assert_eq!(scaled * exp2i(e / 2) * exp2i(e - e / 2), x);
         }
+    }
+
+    #[test]
+    fn scaled_and_unscaled_paths_give_the_same_bits() {
+        // Largest entry 1.75 · 2^k for k on both sides of the 2^±60 window: inside
+        // it the matrix is decomposed as it is, outside it is first scaled into
+        // [1, 2). Powers of two are exact, so both give the same rotation and the
+        // same singular values up to the power of two.
+        let h = Matrix3::new(1.75, -0.3, 0.2, 0.4, 1.1, -0.9, -0.25, 0.6, 0.8);
+        let reference = SignedSvd::new(&h);
+        let mut paths = [0usize; 2];
+        for k in -64..=64 {
+            let factor = 2f64.powi(k);
+            let largest = 1.75 * factor;
+            paths[usize::from((1.0 / UNSCALED_RANGE..UNSCALED_RANGE).contains(&largest))] += 1;
+            let svd = SignedSvd::new(&(h * factor));
+            assert_eq!(svd.u, reference.u, "2^{k}");
+            assert_eq!(svd.v, reference.v, "2^{k}");
+            let expected = reference.signed_singular_values.map(|sigma| sigma * factor);
+            assert_eq!(svd.signed_singular_values, expected, "2^{k}");
+        }
+        assert!(paths[0] >= 8 && paths[1] >= 100, "{paths:?}");
     }
 
     #[test]
