@@ -438,12 +438,22 @@ fn solve(source: [Point3; 3], target: [Point3; 3]) -> Result<Solution, Registrat
     );
     // Eq. 10: H(R←O)⁻¹ = [[R_Oᵀ, −R_Oᵀ p1], [0, 1]]; Eq. 11: H(N←R) = H(N←O) · H(R←O)⁻¹,
     // whose rotation block is R_N R_Rᵀ and translation p1_N − R_N R_Rᵀ p1_R.
-    let rotation = target_axes * source_axes.transpose();
+    let rotation = product_with_transpose(&target_axes, &source_axes);
     let translation = target[0].coords - rotation * source[0].coords;
     Ok(Solution {
         target_from_source: isometry_from_parts(&rotation, &translation),
         source: source_triangle,
         target: target_triangle,
+    })
+}
+
+/// `a bᵀ` for 3×3 matrices, written out: nalgebra's general product is not
+/// inlined here, and its operands and result pass through memory
+/// (`three_point_transform` took 81 instead of 70 ns, min of batches).
+#[inline(always)]
+fn product_with_transpose(a: &Matrix3, b: &Matrix3) -> Matrix3 {
+    Matrix3::from_fn(|row, column| {
+        a[(row, 0)] * b[(column, 0)] + a[(row, 1)] * b[(column, 1)] + a[(row, 2)] * b[(column, 2)]
     })
 }
 
