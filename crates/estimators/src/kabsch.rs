@@ -212,6 +212,11 @@ pub fn fit_moments(moments: &PairMoments) -> RigidFit {
 /// let fit = fit_cross_moments(&accumulate_cross_moments(&pairs, None));
 /// assert!((fit.target_from_source.inverse() * truth).translation.vector.norm() < 1e-14);
 /// ```
+// Always inlined, so that the `*_into` kernels build the fit in the caller's
+// storage. Left to the compiler, the choice moved with unrelated code: once
+// out of line, the result went through a memcpy and the 32-pair `kabsch_into`
+// took 239 instead of 224 ns.
+#[inline(always)]
 pub fn fit_cross_moments(moments: &CrossMoments) -> RigidFit {
     let (source_centroid, target_centroid, cross_covariance) = moments.centred();
     rigid_fit(
