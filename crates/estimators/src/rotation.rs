@@ -84,10 +84,10 @@
 //! orthogonality defect `‖RᵀR − I‖` stays below 3.3e-15.
 //!
 //! # Speed
-//! About 4× faster than nalgebra's general `Matrix3::svd` with the determinant fix
-//! (141 against 584 ns a decomposition on a 2-core Xeon; `rotation-kernel` against
-//! `nalgebra-svd-rotation` in the `kabsch-vs-plain-nalgebra` group of
-//! `benches/estimators.rs`). What costs is the chain of dependent operations, not
+//! About 5× faster than nalgebra's general `Matrix3::svd` with the determinant fix
+//! (116–118 against 605–648 ns a decomposition on a 2-core Xeon, five runs;
+//! `rotation-kernel` against `nalgebra-svd-rotation` in the
+//! `kabsch-vs-plain-nalgebra` group of `benches/estimators.rs`). What costs is the chain of dependent operations, not
 //! their number: the start is seven squarings (two matrices side by side in one
 //! vector register), the sweep usually one rotation (one square root, then a
 //! square root and a division in parallel), and reciprocal square roots are taken

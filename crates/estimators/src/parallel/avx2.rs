@@ -30,8 +30,9 @@
 //! The two loads do not overlap on purpose. An earlier layout read
 //! `v = [dz, ex, ey, ez]` beside `u`; the compiler then loaded only half of `u`
 //! and took its upper half from `v` with a lane insert, a fourth lane-crossing
-//! shuffle a pair beside the three broadcasts, all on the one port that also
-//! adds: 1.8 instead of 1.6 ns a pair at 32 pairs (measured on the 2-core Xeon).
+//! shuffle a pair beside the three broadcasts, on the port that also adds: the
+//! rigid fit of 8 192 pairs (in cache) took 1.77 instead of 1.68 ns a pair, and
+//! `kabsch_into` at 32 pairs 231 instead of 227 ns (2-core Xeon, min of batches).
 
 use std::arch::x86_64::_MM_HINT_T0;
 
@@ -105,7 +106,8 @@ impl<const WEIGHTED: bool, const NORM: bool, const SCATTER: bool> NullaryFnOnce
         let (mut c_ex, mut c_ez, mut c_c) = (zero2, zero2, zero2);
         let mut w_sum = 0.0;
         let weights = weights_for_loop::<WEIGHTED>(weights, pairs.len());
-        for (index, pair) in pairs.iter().enumerate() {
+        for index in 0..pairs.len() {
+            let pair = &pairs[index];
             // A hint, never a read: an address past the end is harmless.
             let ahead = std::ptr::from_ref(pair).wrapping_add(PREFETCH_DISTANCE);
             simd.sse._mm_prefetch::<_MM_HINT_T0>(ahead.cast::<i8>());

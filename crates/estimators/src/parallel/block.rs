@@ -51,8 +51,11 @@ pub(super) struct PackedSums {
 }
 
 /// The weights cut to the `pairs` pairs of a block (the caller cut both to the same
-/// length already; saying so inside the loop's function lets the compiler drop
-/// the bounds check of `weights[index]` on every pair). Unweighted, as given.
+/// length already; saying so inside the loop's function, with the loops indexing
+/// pairs and weights by one counter, lets the compiler drop the bounds checks of
+/// `pairs[index]` and `weights[index]`: checked in the disassembly, an iterator
+/// over the pairs beside an index into the weights had kept one on every pair).
+/// Unweighted, as given.
 #[inline(always)]
 pub(super) fn weights_for_loop<const WEIGHTED: bool>(weights: &[f64], pairs: usize) -> &[f64] {
     if WEIGHTED { &weights[..pairs] } else { weights }

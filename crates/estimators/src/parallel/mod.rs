@@ -28,18 +28,18 @@
 //! Each block is summed by one of two inner loops with the same bits (module
 //! `block`): on CPUs with AVX2 (detected at run time, through the safe feature
 //! tokens of the `pulp` crate that `faer` is built on) a loop on four `f64` at a
-//! time that reads each pair as two overlapping vectors, `[dx, dy, dz, ex]` and
-//! `[dz, ex, ey, ez]` (about 15 instructions a pair for a rigid fit), with a
+//! time that reads each pair as a vector of four and one of two, `[dx, dy, dz, ex]`
+//! and `[ey, ez]` (about 15 instructions a pair for a rigid fit), with a
 //! software prefetch 64 pairs ahead; elsewhere a loop on pairs of `f64` in the
 //! memory order of the coordinates (about 25 SSE2 instructions a pair). Measured
-//! on the 2-core Xeon of [`PARALLEL_CROSSOVER`], one thread, rigid fit: 1.8 ns a
-//! pair from cache, 2.0–2.2 ns over 10⁶ pairs (48 MB, beyond the L2), where the plain read of the
-//! same bytes took 2.5–3.4 ns (it keeps too few cache misses in flight) and the same
-//! read with the prefetch 1.8–1.9 ns (`bandwidth` group of
+//! on the 2-core Xeon of [`PARALLEL_CROSSOVER`], one thread, rigid fit: 1.7 ns a
+//! pair from cache, 1.9–2.0 ns over 10⁶ pairs (48 MB, beyond the L2), where the
+//! plain read of the same bytes took 2.2–3.4 ns (it keeps too few cache misses in
+//! flight) and the same read with the prefetch 1.7–1.8 ns (`bandwidth` group of
 //! `benches/estimators.rs`). Without the prefetch the loop took 7 ns a pair over
-//! 10⁶ pairs. From cache the loop is bound by the two ports that add: fused
-//! multiply-adds would save about 15 % there, and are not used, so that both loops
-//! give the same bits.
+//! 10⁶ pairs. From cache the loop is bound by the floating-point ports: fused
+//! multiply-adds would save up to 15 % there (2 ns of the 32-pair fit), and are not
+//! used, so that both loops give the same bits.
 
 use framereg_core::{Matrix3, PairMoments, Point3, PointPair, Vector3};
 use serde::{Deserialize, Serialize};

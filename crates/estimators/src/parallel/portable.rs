@@ -62,7 +62,8 @@ pub(super) fn block<const WEIGHTED: bool, const NORM: bool, const SCATTER: bool>
     let (mut aa, mut bb, mut dx_dy, mut d_dz, mut ex_e, mut ey_ez, mut cc) = (z, z, z, z, z, z, z);
     let mut w_sum = 0.0;
     let weights = weights_for_loop::<WEIGHTED>(weights, pairs.len());
-    for (index, pair) in pairs.iter().enumerate() {
+    for index in 0..pairs.len() {
+        let pair = &pairs[index];
         let a = sub([pair.source.x, pair.source.y], ra);
         let b = sub([pair.source.z, pair.target.x], rb);
         let c = sub([pair.target.y, pair.target.z], rc);
