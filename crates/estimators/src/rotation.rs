@@ -16,13 +16,19 @@
 //! [`SignedSvd::new`] is a one-sided (Hestenes 1958) Jacobi SVD of the 3×3 `H`,
 //! started from a power-iteration estimate of the right singular vectors:
 //!
-//! 1. Unless its largest entry already lies within `2^±60` (every `H` of sensible
-//!    units: a million pairs of micrometre coordinates give about 2⁵⁸), `H` is
-//!    scaled by a power of two so that its largest entry lies in [1, 2). Either
-//!    way nothing can overflow or underflow on the way, and scaling by a power of
-//!    two is exact: the result does not depend on the unit. (Testing the range is
-//!    a predictable branch; the scaling itself would put its reduction, exponent
-//!    arithmetic and products on the critical path, about 13 ns.)
+//! 1. Unless its largest entry already lies within `2^±60`, `H` is scaled by a
+//!    power of two so that its largest entry lies in [1, 2). (`H` is a weighted
+//!    sum: a million pairs spread over a metre reach about 2⁶⁰ in micrometres;
+//!    beyond the window the kernel only takes longer.) Testing the range is a
+//!    predictable branch, while the scaling puts its reduction, exponent
+//!    arithmetic and eighteen products on the critical path, about 13 ns. Either
+//!    way nothing can overflow or underflow on the way, and a power of two is
+//!    exact: the same matrix in another unit gives the same bits — except that
+//!    the absolute guard `NEGLIGIBLE` (1e-150) then sits at another fraction of `σ₁²`,
+//!    so that a block of singular values below about 4e-50 σ₁ (no measured data
+//!    have one) can come out in other bits, and with another rotation within
+//!    that block: still backward stable, within about 4e-50 σ₁ of `H`, and such
+//!    a block's rotation is not determined by the data anyway (see *Accuracy*).
 //! 2. **Start.** `v₁` is the dominant eigenvector of `G = HᵀH` and `v₃` that of its
 //!    adjugate `det(G) G⁻¹` (whose dominant eigenvalue `σ₁²σ₂²` belongs to the
 //!    smallest singular value; for a rank-2 `H` it is exactly of rank 1), both by
@@ -49,8 +55,10 @@
 //!    `V` stays a rotation), and `U` is completed as a rotation: `u₁ = b₁/|b₁|`,
 //!    `u₃ = (b₁ × b₂)/|b₁ × b₂|`, `u₂ = u₃ × u₁` and `σ₂ = |b₁ × b₂|/|b₁|` (both
 //!    roots side by side; when `b₂` is negligible, `u₂` from `b₂` orthogonalised
-//!    against `b₁`, or any `u₂ ⟂ u₁` for a rank-1 `H`). The third
-//!    singular value is *signed*, `σ₃ = u₃ · b₃`, and carries the sign of `det H`.
+//!    against `b₁`, or any `u₂ ⟂ u₁` for a rank-1 `H`, oriented so that `σ₃ ≥ 0`
+//!    with `σ₂ ≥ |σ₃|`: what is left of `b₂` and `b₃` is then rounding, or so
+//!    short that its square underflows). The third singular value is *signed*,
+//!    `σ₃ = u₃ · b₃`, and carries the sign of `det H`.
 //!
 //! This signed SVD `H = U diag(σ₁, σ₂, σ₃) Vᵀ` with `U, V ∈ SO(3)` and
 //! `σ₁ ≥ σ₂ ≥ |σ₃|` makes the determinant fix implicit: the best proper rotation is
@@ -123,8 +131,11 @@ const SMALL_ANGLE: f64 = 1e-5;
 const CONVERGED_SINE: f64 = 1e-8;
 /// A column product below this is treated as zero: a pair `bᵢ, bⱼ` that is not
 /// orthogonal to working precision with `|bᵢ·bⱼ|` below it has a column shorter
-/// than 1e-67 (below 1e-48 σ₁, as `σ₁ ≥ 2⁻⁶⁰` after the range check), whose
-/// rotation changes nothing that matters, and the squares would underflow.
+/// than 3.4e-68 (below 4e-50 σ₁, as `σ₁ ≥ 2⁻⁶⁰` after the range check), so
+/// skipping its rotation perturbs `H` by less than that, and the squares the
+/// rotation takes would underflow. (It is absolute, not relative to `σ₁`: a
+/// relative guard would let those squares underflow at the small end of the
+/// window.)
 const NEGLIGIBLE: f64 = 1e-150;
 /// `u₂` is taken from `b₂` orthogonalised against `b₁` when what is left has at
 /// least this fraction of `|b₂|²` (i.e. 1e-12 of its length, far above the 1e-16
@@ -304,12 +315,25 @@ impl SignedSvd {
                 // A direction computed with an error of about ε |b₂| is trusted when it
                 // is well above that; otherwise σ₂ ≈ 0 (rank 1) and any u₂ ⟂ u₁ is
                 // optimal.
-                let u2 = if sigma2 > NEGLIGIBLE && n1 > RELIABLE_DIRECTION * squared_length {
-                    scale(&orthogonal, sigma2 * (1.0 / n1))
+                if sigma2 > NEGLIGIBLE && n1 > RELIABLE_DIRECTION * squared_length {
+                    let u2 = scale(&orthogonal, sigma2 * (1.0 / n1));
+                    (u1, u2, cross(&u1, &u2), sigma1, sigma2)
                 } else {
-                    any_unit_orthogonal_to(&u1)
-                };
-                (u1, u2, cross(&u1, &u2), sigma1, sigma2)
+                    // Any u₂ ⟂ u₁, so the sign of u₃ · b₃ means nothing (b₂ and b₃ are
+                    // at the level of rounding, or so short that their squares
+                    // underflowed and σ₂ came out 0): turn (u₂, u₃) by a half turn
+                    // about u₁ if need be so that no reflection is claimed, and keep
+                    // σ₂ ≥ |σ₃|.
+                    let u2 = any_unit_orthogonal_to(&u1);
+                    let u3 = cross(&u1, &u2);
+                    let along_u3 = dot(&u3, &b[2]);
+                    let (u2, u3) = if along_u3 < 0.0 {
+                        (scale(&u2, -1.0), scale(&u3, -1.0))
+                    } else {
+                        (u2, u3)
+                    };
+                    (u1, u2, u3, sigma1, sigma2.max(along_u3.abs()))
+                }
             };
         let sigma3 = dot(&u3, &b[2]);
         // V is a rotation to rounding; make its third column exactly v₁ × v₂, as U's.
@@ -597,7 +621,7 @@ fn start(h: &Columns) -> (Columns, Columns) {
 
 /// A right-handed orthogonal basis close to the right singular vectors of `H`
 /// (the columns `h`), the start of the Jacobi sweeps, with the reciprocal lengths
-/// of its columns: `[v₁, v₂, v₃]` is the basis times the lengths.
+/// of its columns: `[v₁, v₂, v₃]` is the basis times the reciprocal lengths.
 ///
 /// The columns are returned unnormalised so that the caller's products with them
 /// run while the square roots of their lengths are still being taken (about 6 ns
@@ -636,11 +660,11 @@ fn start_basis(h: &Columns) -> (Columns, [f64; 3]) {
         a * d - b * b,
     ];
     // Scaled to unit trace: the largest eigenvalue is then in [1/3, 1], and its
-    // 128th power in [1e-61, 1]. A reciprocal, not a power of two: a start need
+    // 128th power in [8e-62, 1]. A reciprocal, not a power of two: a start need
     // not be exact, and the division is shorter on the critical path than the
-    // exponent arithmetic (about 5 ns). A trace so small that its reciprocal
-    // overflows (the adjugate of a rank-1 `H`) gives a non-finite power, which
-    // the completion below handles.
+    // exponent arithmetic. A trace so small that its reciprocal overflows (a
+    // subnormal one, as for the adjugate of diag(1, 1e-160, 1e-160)) gives a
+    // non-finite power, which the completion below handles.
     let scale_of = |m: &[f64; 6]| {
         let trace = m[0] + m[3] + m[5];
         if trace > 0.0 && trace.is_finite() {
@@ -834,24 +858,75 @@ mod tests {
 
     #[test]
     fn scaled_and_unscaled_paths_give_the_same_bits() {
-        // Largest entry 1.75 · 2^k for k on both sides of the 2^±60 window: inside
-        // it the matrix is decomposed as it is, outside it is first scaled into
-        // [1, 2). Powers of two are exact, so both give the same rotation and the
-        // same singular values up to the power of two.
-        let h = Matrix3::new(1.75, -0.3, 0.2, 0.4, 1.1, -0.9, -0.25, 0.6, 0.8);
-        let reference = SignedSvd::new(&h);
+        // Each matrix at 2^k for k on both sides of the 2^±60 window: inside it the
+        // matrix is decomposed as it is, outside it is first scaled into [1, 2).
+        // Powers of two are exact, so every copy gives the same rotation factors
+        // and the same singular values up to the power of two.
+        let generic = Matrix3::new(1.75, -0.3, 0.2, 0.4, 1.1, -0.9, -0.25, 0.6, 0.8);
+        let mirror = generic * Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, -1.0));
+        let (a, b) = (Vector3::new(0.3, -1.2, 0.7), Vector3::new(0.9, 0.4, -0.5));
+        let rank_two = Matrix3::from_columns(&[a, b, a * 0.5 - b * 0.25]);
+        let rank_one = a * b.transpose();
+        let nearly_diagonal = Matrix3::new(3.0, 1e-9, 0.0, -2e-9, 2.0, 1e-12, 0.0, 0.0, -1.0);
         let mut paths = [0usize; 2];
-        for k in -64..=64 {
-            let factor = 2f64.powi(k);
-            let largest = 1.75 * factor;
-            paths[usize::from((1.0 / UNSCALED_RANGE..UNSCALED_RANGE).contains(&largest))] += 1;
-            let svd = SignedSvd::new(&(h * factor));
-            assert_eq!(svd.u, reference.u, "2^{k}");
-            assert_eq!(svd.v, reference.v, "2^{k}");
-            let expected = reference.signed_singular_values.map(|sigma| sigma * factor);
-            assert_eq!(svd.signed_singular_values, expected, "2^{k}");
+        for h in [generic, mirror, rank_two, rank_one, nearly_diagonal] {
+            let reference = SignedSvd::new(&h);
+            let largest = h.abs().max();
+            for k in -66..=66 {
+                let factor = 2f64.powi(k);
+                let inside = (1.0 / UNSCALED_RANGE..UNSCALED_RANGE).contains(&(largest * factor));
+                paths[usize::from(inside)] += 1;
+                let svd = SignedSvd::new(&(h * factor));
+                assert_eq!(svd.u, reference.u, "{h} at 2^{k}");
+                assert_eq!(svd.v, reference.v, "{h} at 2^{k}");
+                let expected = reference.signed_singular_values.map(|sigma| sigma * factor);
+                assert_eq!(svd.signed_singular_values, expected, "{h} at 2^{k}");
+            }
         }
-        assert!(paths[0] >= 8 && paths[1] >= 100, "{paths:?}");
+        assert!(paths[0] >= 40 && paths[1] >= 500, "{paths:?}");
+    }
+
+    #[test]
+    fn a_block_below_the_guard_stays_backward_stable_in_any_unit() {
+        // A block of singular values 1e-60 σ₁: here the absolute guard can skip a
+        // rotation in one unit and not in another (module docs, step 1), so only
+        // backward stability is promised, to 4e-50 σ₁, with rotations for U and V.
+        let block = Matrix3::new(1.0, 0.0, 0.0, 0.0, 1e-60, 0.5e-60, 0.0, -0.25e-60, 0.75e-60);
+        for k in -62..=62 {
+            let h = block * 2f64.powi(k);
+            let svd = SignedSvd::new(&h);
+            let sigma1 = svd.signed_singular_values[0];
+            assert!((svd.recompose() - h).abs().max() <= 4e-50 * sigma1, "2^{k}");
+            for factor in [svd.u, svd.v] {
+                assert!((factor.transpose() * factor - Matrix3::identity()).norm() < 1e-15);
+                assert!((factor.determinant() - 1.0).abs() < 1e-15);
+            }
+            let [s1, s2, s3] = svd.signed_singular_values;
+            assert!(s1 >= s2 && s2 >= s3.abs(), "2^{k}: {s1} {s2} {s3}");
+        }
+    }
+
+    #[test]
+    fn singular_values_stay_ordered_when_the_small_ones_underflow() {
+        // Columns (1, 0.1, 0), (0, t, 0), (0, 0.3 t, t) with t so small that t² is
+        // zero: an arbitrary u₂ was taken, and σ₃ = u₃ · b₃ used to come out as
+        // -t with σ₂ = 0, a reflection that is not there (det H > 0).
+        for t in [1e-140, 1e-150, 1e-160, 1e-170] {
+            for k in [-60, 0, 59] {
+                let h = Matrix3::new(1.0, 0.0, 0.0, 0.1, t, 0.3 * t, 0.0, 0.0, t) * 2f64.powi(k);
+                let svd = SignedSvd::new(&h);
+                let [s1, s2, s3] = svd.signed_singular_values;
+                assert!(s1 >= s2 && s2 >= s3.abs(), "t = {t}, 2^{k}: {s1} {s2} {s3}");
+                assert!(
+                    s3 >= 0.0,
+                    "t = {t}, 2^{k}: a reflection claimed for det H > 0"
+                );
+                assert!(
+                    (svd.recompose() - h).abs().max() <= 1e-15 * s1,
+                    "t = {t}, 2^{k}"
+                );
+            }
+        }
     }
 
     #[test]

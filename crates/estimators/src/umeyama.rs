@@ -218,10 +218,9 @@ pub fn fit_moments(moments: &PairMoments) -> SimilarityFit {
 /// let fit = fit_cross_moments(&accumulate_cross_moments(&pairs, None));
 /// assert!((fit.scale - 0.5).abs() < 1e-15);
 /// ```
-// Always inlined, so that the `*_into` kernels build the fit in the caller's
-// storage. Left to the compiler, the choice moved with unrelated code: once
-// out of line, the result went through a memcpy and the 32-pair `kabsch_into`
-// took 239 instead of 224 ns.
+// Always inlined, so that `umeyama_into` builds the fit in the caller's storage,
+// as `kabsch::fit_cross_moments` is for `kabsch_into` (whose 32-pair time went
+// from 224 to 239 ns when the compiler once left it out of line, behind a memcpy).
 #[inline(always)]
 pub fn fit_cross_moments(moments: &CrossMoments) -> SimilarityFit {
     let (source_centroid, target_centroid, cross_covariance) = moments.centred();

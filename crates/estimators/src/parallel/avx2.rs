@@ -31,7 +31,7 @@
 //! `v = [dz, ex, ey, ez]` beside `u`; the compiler then loaded only half of `u`
 //! and took its upper half from `v` with a lane insert, a fourth lane-crossing
 //! shuffle a pair beside the three broadcasts, on the port that also adds: the
-//! rigid fit of 8 192 pairs (in cache) took 1.77 instead of 1.68 ns a pair, and
+//! rigid fit of 8 192 pairs (in cache) took 1.77 instead of 1.70 ns a pair, and
 //! `kabsch_into` at 32 pairs 231 instead of 227 ns (2-core Xeon, min of batches).
 
 use std::arch::x86_64::_MM_HINT_T0;

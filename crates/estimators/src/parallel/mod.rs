@@ -38,8 +38,9 @@
 //! flight) and the same read with the prefetch 1.7–1.8 ns (`bandwidth` group of
 //! `benches/estimators.rs`). Without the prefetch the loop took 7 ns a pair over
 //! 10⁶ pairs. From cache the loop is bound by the floating-point ports: fused
-//! multiply-adds would save up to 15 % there (2 ns of the 32-pair fit), and are not
-//! used, so that both loops give the same bits.
+//! multiply-adds would save up to 15 % there (over 10⁴ pairs; 2 ns of the 32-pair
+//! fit, whose loop is short), and are not used, so that both loops give the same
+//! bits.
 
 use framereg_core::{Matrix3, PairMoments, Point3, PointPair, Vector3};
 use serde::{Deserialize, Serialize};
