@@ -3,43 +3,12 @@
 
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::process::Output;
 
 use serde_json::Value;
 
-fn binary() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_framereg"))
-}
-
-/// A fresh directory for one test.
-fn scratch(tag: &str) -> PathBuf {
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
-    let dir = std::env::temp_dir().join(format!(
-        "framereg-cli-fusion-{tag}-{}-{}",
-        std::process::id(),
-        COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
-    let _ = fs::remove_dir_all(&dir);
-    fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn run(args: &[&str]) -> Output {
-    binary().args(args).output().unwrap()
-}
-
-fn stdout(output: &Output) -> String {
-    String::from_utf8_lossy(&output.stdout).into_owned()
-}
-
-fn stderr(output: &Output) -> String {
-    String::from_utf8_lossy(&output.stderr).into_owned()
-}
-
-fn path(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
+mod common;
+use common::{Scratch, assert_mentions, assert_success, framereg, p, stderr, stdout};
 
 /// `target = Rz(yaw_deg) · source + t`.
 fn map(yaw_deg: f64, t: [f64; 3], p: [f64; 3]) -> [f64; 3] {
@@ -74,14 +43,15 @@ fn registration(dir: &Path, name: &str, yaw_deg: f64, t: [f64; 3]) -> PathBuf {
     let pairs = dir.join(format!("{name}.csv"));
     write_pairs(&pairs, yaw_deg, t, 12);
     let reg = dir.join(format!("{name}.json"));
-    let out = run(&["register", path(&pairs), "--json", "-o", path(&reg)]);
+    let out = framereg(&["register", p(&pairs), "--json", "-o", p(&reg)]);
     assert!(out.status.success(), "{}", stderr(&out));
     reg
 }
 
+/// The JSON a successful run printed.
 fn json(output: &Output) -> Value {
-    assert!(output.status.success(), "{}", stderr(output));
-    serde_json::from_str(&stdout(output)).unwrap()
+    assert_success(output);
+    common::json(&stdout(output))
 }
 
 fn numbers(value: &Value) -> Vec<f64> {
@@ -97,8 +67,9 @@ fn close(a: &[f64], b: &[f64], tolerance: f64) -> bool {
 
 #[test]
 fn average_of_identical_registrations_is_the_registration() {
-    let dir = scratch("identical");
-    let reg = registration(&dir, "a", 30.0, [600.0, 150.0, 20.0]);
+    let scratch = Scratch::new("cli-fusion", "identical");
+    let dir = &scratch.dir;
+    let reg = registration(dir, "a", 30.0, [600.0, 150.0, 20.0]);
     let input: Value = serde_json::from_str(&fs::read_to_string(&reg).unwrap()).unwrap();
     for method in [
         "chordal",
@@ -108,10 +79,10 @@ fn average_of_identical_registrations_is_the_registration() {
         "median",
         "elementwise",
     ] {
-        let out = json(&run(&[
+        let out = json(&framereg(&[
             "average",
-            path(&reg),
-            path(&reg),
+            p(&reg),
+            p(&reg),
             "--method",
             method,
             "--json",
@@ -136,10 +107,10 @@ fn average_of_identical_registrations_is_the_registration() {
         );
     }
     // The workspace mean takes its volume as parameters.
-    let out = json(&run(&[
+    let out = json(&framereg(&[
         "average",
-        path(&reg),
-        path(&reg),
+        p(&reg),
+        p(&reg),
         "--method",
         "workspace",
         "--param",
@@ -155,20 +126,13 @@ fn average_of_identical_registrations_is_the_registration() {
     ));
     // The output is a registration file again: convert reads it.
     let mean = dir.join("mean.json");
-    let written = run(&[
-        "average",
-        path(&reg),
-        path(&reg),
-        "--json",
-        "-o",
-        path(&mean),
-    ]);
+    let written = framereg(&["average", p(&reg), p(&reg), "--json", "-o", p(&mean)]);
     assert!(written.status.success(), "{}", stderr(&written));
     assert!(stdout(&written).is_empty());
-    let converted = run(&[
+    let converted = framereg(&[
         "convert",
         "--registration",
-        path(&mean),
+        p(&mean),
         "--pose",
         "10,0,0,0,0,0",
         "--decimals",
@@ -181,16 +145,16 @@ fn average_of_identical_registrations_is_the_registration() {
         .map(|v| v.trim().parse().unwrap())
         .collect();
     assert!(close(&values[..3], &q, 1e-6), "{values:?}");
-    fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn chordal_and_elementwise_differ_on_rotated_inputs() {
-    let dir = scratch("rotated");
-    let a = registration(&dir, "a", 20.0, [100.0, 0.0, 0.0]);
-    let b = registration(&dir, "b", -20.0, [-100.0, 0.0, 0.0]);
+    let scratch = Scratch::new("cli-fusion", "rotated");
+    let dir = &scratch.dir;
+    let a = registration(dir, "a", 20.0, [100.0, 0.0, 0.0]);
+    let b = registration(dir, "b", -20.0, [-100.0, 0.0, 0.0]);
 
-    let chordal = run(&["average", path(&a), path(&b), "--method", "chordal"]);
+    let chordal = framereg(&["average", p(&a), p(&b), "--method", "chordal"]);
     assert!(chordal.status.success(), "{}", stderr(&chordal));
     assert!(stdout(&chordal).contains("target_from_source"));
     assert!(
@@ -199,7 +163,7 @@ fn chordal_and_elementwise_differ_on_rotated_inputs() {
         stderr(&chordal)
     );
 
-    let raw = run(&["average", path(&a), path(&b), "--method", "elementwise"]);
+    let raw = framereg(&["average", p(&a), p(&b), "--method", "elementwise"]);
     assert!(raw.status.success(), "{}", stderr(&raw));
     assert!(stdout(&raw).contains("raw element-wise mean"));
     let warnings = stderr(&raw);
@@ -208,18 +172,18 @@ fn chordal_and_elementwise_differ_on_rotated_inputs() {
         "{warnings}"
     );
 
-    let chordal = json(&run(&[
+    let chordal = json(&framereg(&[
         "average",
-        path(&a),
-        path(&b),
+        p(&a),
+        p(&b),
         "--method",
         "chordal",
         "--json",
     ]));
-    let raw = json(&run(&[
+    let raw = json(&framereg(&[
         "average",
-        path(&a),
-        path(&b),
+        p(&a),
+        p(&b),
         "--method",
         "elementwise",
         "--json",
@@ -257,10 +221,10 @@ fn chordal_and_elementwise_differ_on_rotated_inputs() {
     assert!((spread - 20.0).abs() < 1e-6, "{spread}");
 
     // Weights pull the mean towards the heavier input.
-    let weighted = json(&run(&[
+    let weighted = json(&framereg(&[
         "average",
-        path(&a),
-        path(&b),
+        p(&a),
+        p(&b),
         "--weights",
         "1,0",
         "--json",
@@ -270,47 +234,39 @@ fn chordal_and_elementwise_differ_on_rotated_inputs() {
         close(&translation, &[100.0, 0.0, 0.0], 1e-6),
         "{translation:?}"
     );
-    fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn bad_weights_and_methods_are_usage_errors_without_output() {
-    let dir = scratch("weights");
-    let a = registration(&dir, "a", 5.0, [1.0, 2.0, 3.0]);
+    let scratch = Scratch::new("cli-fusion", "weights");
+    let dir = &scratch.dir;
+    let a = registration(dir, "a", 5.0, [1.0, 2.0, 3.0]);
     let out_file = dir.join("out.json");
     for weights in ["1,-1", "1", "0,0", "1,x"] {
-        let out = run(&[
+        let out = framereg(&[
             "average",
-            path(&a),
-            path(&a),
+            p(&a),
+            p(&a),
             "--weights",
             weights,
             "--json",
             "-o",
-            path(&out_file),
+            p(&out_file),
         ]);
         assert_eq!(out.status.code(), Some(2), "{weights}: {}", stderr(&out));
         assert!(stdout(&out).is_empty());
-        assert!(stderr(&out).contains("error"), "{}", stderr(&out));
+        assert_mentions(&stderr(&out), &["error"]);
         assert!(!out_file.exists(), "{weights}");
     }
-    let out = run(&["average", path(&a), "--method", "mean"]);
+    let out = framereg(&["average", p(&a), "--method", "mean"]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("chordal"), "{}", stderr(&out));
-    let out = run(&[
-        "average",
-        path(&a),
-        "--method",
-        "chordal",
-        "-p",
-        "size=1,1,1",
-    ]);
+    assert_mentions(&stderr(&out), &["chordal"]);
+    let out = framereg(&["average", p(&a), "--method", "chordal", "-p", "size=1,1,1"]);
     assert_eq!(out.status.code(), Some(2));
     // Covariance fusion needs a covariance on every input: a data error.
-    let out = run(&["average", path(&a), path(&a), "--method", "covariance"]);
+    let out = framereg(&["average", p(&a), p(&a), "--method", "covariance"]);
     assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
-    assert!(stderr(&out).contains("covariance"), "{}", stderr(&out));
-    fs::remove_dir_all(&dir).unwrap();
+    assert_mentions(&stderr(&out), &["covariance"]);
 }
 
 /// `average` and `local` refuse an `-o` that is one of their inputs, and
@@ -318,57 +274,52 @@ fn bad_weights_and_methods_are_usage_errors_without_output() {
 /// left as it was.
 #[test]
 fn output_over_an_input_and_stdin_twice_are_refused() {
-    let dir = scratch("overwrite");
-    let a = registration(&dir, "a", 5.0, [1.0, 2.0, 3.0]);
-    let b = registration(&dir, "b", 6.0, [1.0, 2.0, 3.0]);
+    let scratch = Scratch::new("cli-fusion", "overwrite");
+    let dir = &scratch.dir;
+    let a = registration(dir, "a", 5.0, [1.0, 2.0, 3.0]);
+    let b = registration(dir, "b", 6.0, [1.0, 2.0, 3.0]);
     let before = fs::read_to_string(&b).unwrap();
-    let out = run(&["average", path(&a), path(&b), "-o", path(&b)]);
+    let out = framereg(&["average", p(&a), p(&b), "-o", p(&b)]);
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
-    assert!(
-        stderr(&out).contains("would overwrite the input file of REGISTRATION 2"),
-        "{}",
-        stderr(&out)
+    assert_mentions(
+        &stderr(&out),
+        &["would overwrite the input file of REGISTRATION 2"],
     );
     assert_eq!(fs::read_to_string(&b).unwrap(), before);
-    let out = run(&["average", "-", "-"]);
+    let out = framereg(&["average", "-", "-"]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(
-        stderr(&out).contains("REGISTRATION 1 and REGISTRATION 2 cannot both read standard input"),
-        "{}",
-        stderr(&out)
+    assert_mentions(
+        &stderr(&out),
+        &["REGISTRATION 1 and REGISTRATION 2 cannot both read standard input"],
     );
     let pairs = dir.join("pairs.csv");
     write_pairs(&pairs, 10.0, [0.0, 0.0, 0.0], 12);
     let before = fs::read_to_string(&pairs).unwrap();
-    let out = run(&["local", path(&pairs), "--zones", "1", "-o", path(&pairs)]);
+    let out = framereg(&["local", p(&pairs), "--zones", "1", "-o", p(&pairs)]);
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
-    assert!(
-        stderr(&out).contains("would overwrite the input file of PAIRS"),
-        "{}",
-        stderr(&out)
-    );
+    assert_mentions(&stderr(&out), &["would overwrite the input file of PAIRS"]);
     assert_eq!(fs::read_to_string(&pairs).unwrap(), before);
-    fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn malformed_files_are_named() {
-    let dir = scratch("malformed");
-    let a = registration(&dir, "a", 5.0, [1.0, 2.0, 3.0]);
+    let scratch = Scratch::new("cli-fusion", "malformed");
+    let dir = &scratch.dir;
+    let a = registration(dir, "a", 5.0, [1.0, 2.0, 3.0]);
     let bad = dir.join("broken.json");
     fs::write(
         &bad,
         "{ \"target_from_source\": { \"rotation\": [[1,0,0],\n",
     )
     .unwrap();
-    let out = run(&["average", path(&a), path(&bad)]);
+    let out = framereg(&["average", p(&a), p(&bad)]);
     assert_eq!(out.status.code(), Some(1));
-    assert!(stderr(&out).contains("broken.json"), "{}", stderr(&out));
+    assert_mentions(&stderr(&out), &["broken.json"]);
     assert!(stdout(&out).is_empty());
 
     let missing = dir.join("no-transform.json");
     fs::write(&missing, "{\"scale\": 1.0}").unwrap();
-    let out = run(&["average", path(&a), path(&missing)]);
+    let out = framereg(&["average", p(&a), p(&missing)]);
     assert_eq!(out.status.code(), Some(1));
     let message = stderr(&out);
     assert!(
@@ -376,29 +327,29 @@ fn malformed_files_are_named() {
         "{message}"
     );
 
-    let out = run(&["convert", "--model", path(&bad), "--pose", "0,0,0,0,0,0"]);
+    let out = framereg(&["convert", "--model", p(&bad), "--pose", "0,0,0,0,0,0"]);
     assert_eq!(out.status.code(), Some(1));
-    assert!(stderr(&out).contains("broken.json"), "{}", stderr(&out));
+    assert_mentions(&stderr(&out), &["broken.json"]);
     // A registration file is not a model.
-    let out = run(&["convert", "--model", path(&a), "--pose", "0,0,0,0,0,0"]);
+    let out = framereg(&["convert", "--model", p(&a), "--pose", "0,0,0,0,0,0"]);
     assert_eq!(out.status.code(), Some(1));
-    assert!(stderr(&out).contains("a.json"), "{}", stderr(&out));
-    fs::remove_dir_all(&dir).unwrap();
+    assert_mentions(&stderr(&out), &["a.json"]);
 }
 
 #[test]
 fn local_models_map_known_points_through_convert() {
-    let dir = scratch("local");
+    let scratch = Scratch::new("cli-fusion", "local");
+    let dir = &scratch.dir;
     let (yaw, t) = (35.0, [500.0, -120.0, 40.0]);
     let pairs = dir.join("pairs.csv");
     write_pairs(&pairs, yaw, t, 100);
     for (zones, blend) in [("2", false), ("auto", false), ("2", true)] {
         let model = dir.join(format!("model-{zones}-{blend}.json"));
-        let mut args = vec!["local", path(&pairs), "--zones", zones, "-o", path(&model)];
+        let mut args = vec!["local", p(&pairs), "--zones", zones, "-o", p(&model)];
         if blend {
             args.push("--blend");
         }
-        let out = run(&args);
+        let out = framereg(&args);
         assert!(out.status.success(), "{zones}: {}", stderr(&out));
         let summary = stdout(&out);
         assert!(summary.contains("zone"), "{summary}");
@@ -407,17 +358,10 @@ fn local_models_map_known_points_through_convert() {
             assert!(summary.contains("2 zones"), "{summary}");
         }
 
-        let p = [250.0, 180.0, 90.0];
-        let q = map(yaw, t, p);
-        let pose = format!("{},{},{},0,0,0", p[0], p[1], p[2]);
-        let out = run(&[
-            "convert",
-            "--model",
-            path(&model),
-            "--pose",
-            &pose,
-            "--json",
-        ]);
+        let point = [250.0, 180.0, 90.0];
+        let q = map(yaw, t, point);
+        let pose = format!("{},{},{},0,0,0", point[0], point[1], point[2]);
+        let out = framereg(&["convert", "--model", p(&model), "--pose", &pose, "--json"]);
         let converted = json(&out);
         let mapped = numbers(&converted["pose"]);
         assert!(
@@ -428,10 +372,10 @@ fn local_models_map_known_points_through_convert() {
 
         // Back again, when the model can be inverted.
         let back_pose = format!("{},{},{},0,0,{yaw}", q[0], q[1], q[2]);
-        let out = run(&[
+        let out = framereg(&[
             "convert",
             "--model",
-            path(&model),
+            p(&model),
             "--pose",
             &back_pose,
             "--inverse",
@@ -439,22 +383,22 @@ fn local_models_map_known_points_through_convert() {
         ]);
         if out.status.success() {
             let back = numbers(&json(&out)["pose"]);
-            assert!(close(&back[..3], &p, 1e-6), "{back:?}");
+            assert!(close(&back[..3], &point, 1e-6), "{back:?}");
         } else {
             assert_eq!(out.status.code(), Some(1));
-            assert!(stderr(&out).contains("--inverse"), "{}", stderr(&out));
+            assert_mentions(&stderr(&out), &["--inverse"]);
         }
     }
 
     // The JSON summary lists every zone with its pairs.
     let model = dir.join("model.json");
-    let out = run(&[
+    let out = framereg(&[
         "local",
-        path(&pairs),
+        p(&pairs),
         "--zones",
         "2",
         "-o",
-        path(&model),
+        p(&model),
         "--json",
     ]);
     let summary = json(&out);
@@ -462,44 +406,39 @@ fn local_models_map_known_points_through_convert() {
     assert_eq!(zones.len(), 2);
     let total: u64 = zones.iter().map(|z| z["pairs"].as_u64().unwrap()).sum();
     assert_eq!(total, 100);
-    fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn local_and_convert_usage_errors() {
-    let dir = scratch("usage");
+    let scratch = Scratch::new("cli-fusion", "usage");
+    let dir = &scratch.dir;
     let pairs = dir.join("pairs.csv");
     write_pairs(&pairs, 10.0, [0.0; 3], 20);
     let model = dir.join("m.json");
-    let out = run(&["local", path(&pairs), "--zones", "0", "-o", path(&model)]);
+    let out = framereg(&["local", p(&pairs), "--zones", "0", "-o", p(&model)]);
     assert_eq!(out.status.code(), Some(2));
-    let out = run(&[
+    let out = framereg(&[
         "local",
-        path(&pairs),
+        p(&pairs),
         "--zones",
         "2",
         "--method",
         "nope",
         "-o",
-        path(&model),
+        p(&model),
     ]);
     assert_eq!(out.status.code(), Some(2));
     assert!(!model.exists());
     // --registration and --model exclude each other.
-    let out = run(&[
+    let out = framereg(&[
         "convert",
         "--registration",
-        path(&model),
+        p(&model),
         "--model",
-        path(&model),
+        p(&model),
         "--pose",
         "0,0,0,0,0,0",
     ]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(
-        stderr(&out).contains("cannot be used with"),
-        "{}",
-        stderr(&out)
-    );
-    fs::remove_dir_all(&dir).unwrap();
+    assert_mentions(&stderr(&out), &["cannot be used with"]);
 }

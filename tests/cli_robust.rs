@@ -6,7 +6,7 @@ use framereg::core::{Isometry3, Point3, Vector3};
 use serde_json::Value;
 
 mod common;
-use common::{Scratch, framereg};
+use common::{Scratch, assert_mentions, assert_success, framereg, json, p, stderr, stdout};
 
 /// Thirty seats in millimetres with sub-millimetre errors, and three gross ones
 /// (pairs 4, 11 and 23: a mis-docked seat, a typo, a lost target).
@@ -38,12 +38,8 @@ fn pairs_csv() -> String {
 
 fn run_json(args: &[&str]) -> Value {
     let output = framereg(args);
-    assert!(
-        output.status.success(),
-        "{args:?} failed: {}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    serde_json::from_slice(&output.stdout).unwrap()
+    assert_success(&output);
+    json(&stdout(&output))
 }
 
 fn mask(json: &Value) -> Vec<bool> {
@@ -59,7 +55,7 @@ fn mask(json: &Value) -> Vec<bool> {
 fn ransac_with_parameters_reports_the_mask() {
     let scratch = Scratch::new("cli-robust", "ransac");
     let file = scratch.write("pairs.csv", &pairs_csv());
-    let file = file.to_str().unwrap();
+    let file = p(&file);
     let json = run_json(&[
         "register",
         file,
@@ -106,7 +102,7 @@ fn ransac_with_parameters_reports_the_mask() {
 fn every_robust_method_runs_from_the_command_line() {
     let scratch = Scratch::new("cli-robust", "methods");
     let file = scratch.write("pairs.csv", &pairs_csv());
-    let file = file.to_str().unwrap();
+    let file = p(&file);
     let runs: [(&str, &[&str]); 8] = [
         ("gnc", &["noise_bound=1.0", "surrogate=tls"]),
         ("gnc", &["noise_bound=1.0", "surrogate=gm"]),
@@ -202,11 +198,9 @@ fn methods_lists_every_parameter_with_unit_and_default() {
     for name in ["minimax", "l1"] {
         assert_eq!(param(&find(name), "max-iterations")["default"], "50");
     }
-    let text = framereg(&["methods"]);
-    let text = String::from_utf8_lossy(&text.stdout);
-    assert!(
-        text.contains("--param threshold=VALUE [length] (default 1)"),
-        "{text}"
+    assert_mentions(
+        &stdout(&framereg(&["methods"])),
+        &["--param threshold=VALUE [length] (default 1)"],
     );
 }
 
@@ -214,7 +208,7 @@ fn methods_lists_every_parameter_with_unit_and_default() {
 fn bad_parameters_and_failures_exit_non_zero() {
     let scratch = Scratch::new("cli-robust", "errors");
     let file = scratch.write("pairs.csv", &pairs_csv());
-    let file = file.to_str().unwrap();
+    let file = p(&file);
     for args in [
         [
             "register",
@@ -244,9 +238,8 @@ fn bad_parameters_and_failures_exit_non_zero() {
     ] {
         let output = framereg(&args);
         assert!(!output.status.success(), "{args:?}");
-        let stderr = String::from_utf8_lossy(&output.stderr);
         let name = args[5].split('=').next().unwrap();
-        assert!(stderr.contains(name), "{args:?}: {stderr}");
+        assert_mentions(&stderr(&output), &[name]);
         assert!(output.stdout.is_empty());
     }
     // Too few hypotheses for the confidence: a not-converged error, not a result.
@@ -261,5 +254,5 @@ fn bad_parameters_and_failures_exit_non_zero() {
         "exhaustive-limit=0",
     ]);
     assert!(!output.status.success());
-    assert!(String::from_utf8_lossy(&output.stderr).contains("did not converge"));
+    assert_mentions(&stderr(&output), &["did not converge"]);
 }
