@@ -24,11 +24,12 @@
 //!    arithmetic and eighteen products on the critical path, about 13 ns. Either
 //!    way nothing can overflow or underflow on the way, and a power of two is
 //!    exact: the same matrix in another unit gives the same bits — except that
-//!    the absolute guard `NEGLIGIBLE` (1e-150) then sits at another fraction of `σ₁²`,
-//!    so that a block of singular values below about 4e-50 σ₁ (no measured data
-//!    have one) can come out in other bits, and with another rotation within
-//!    that block: still backward stable, within about 4e-50 σ₁ of `H`, and such
-//!    a block's rotation is not determined by the data anyway (see *Accuracy*).
+//!    the absolute guard `NEGLIGIBLE` (1e-150) then sits at another fraction of
+//!    `σ₁²`, so that a block of singular values below about 4e-50 σ₁ (no
+//!    measured data have one) can come out in other bits, and with another
+//!    rotation within that block: still backward stable, within about 4e-50 σ₁ of
+//!    `H`, and such a block's rotation is not determined by the data anyway (see
+//!    *Accuracy*).
 //! 2. **Start.** `v₁` is the dominant eigenvector of `G = HᵀH` and `v₃` that of its
 //!    adjugate `det(G) G⁻¹` (whose dominant eigenvalue `σ₁²σ₂²` belongs to the
 //!    smallest singular value; for a rank-2 `H` it is exactly of rank 1), both by
@@ -95,8 +96,8 @@
 //! About 5× faster than nalgebra's general `Matrix3::svd` with the determinant fix
 //! (116–134 against 600–648 ns a decomposition on a 2-core Xeon, 13 runs;
 //! `rotation-kernel` against `nalgebra-svd-rotation` in the
-//! `kabsch-vs-plain-nalgebra` group of `benches/estimators.rs`). What costs is the chain of dependent operations, not
-//! their number: the start is seven squarings (two matrices side by side in one
+//! `kabsch-vs-plain-nalgebra` group of `benches/estimators.rs`). What costs is the
+//! chain of dependent operations, not their number: the start is seven squarings (two matrices side by side in one
 //! vector register), the sweep usually one rotation (one square root, then a
 //! square root and a division in parallel), and reciprocal square roots are taken
 //! as `√x · (1/x)` so that the root and the division overlap. A matrix whose
@@ -234,6 +235,8 @@ impl SignedSvd {
         if largest == 0.0 {
             return identity;
         }
+        // Two copies of the loop on purpose: one multiplied by factors chosen at run
+        // time would keep the reduction for `largest` on the critical path.
         let mut h: Columns = [[0.0; 3]; 3];
         let exponent = if (1.0 / UNSCALED_RANGE..UNSCALED_RANGE).contains(&largest) {
             for c in 0..3 {

@@ -63,11 +63,11 @@
 //! # Cost
 //! [`three_point_transform`] is the allocation-free kernel: about 400 instructions
 //! with five square roots (two per frame, one for the quaternion), under 100 ns per
-//! call (70 ns min of batches, 80–98 ns criterion medians on the 2-core Xeon). [`ThreePoint::estimate`] costs about
-//! ten times as much on three pairs, because it also validates the input, runs the
-//! pre-fit diagnostics on the whole set (two 3×3 eigenvalue problems and the
-//! rigid-consistency check), computes a residual per pair, and with more than
-//! three pairs an SVD for the reflection check.
+//! call (70 ns min of batches, 80–98 ns criterion medians on the 2-core Xeon).
+//! [`ThreePoint::estimate`] costs about ten times as much on three pairs, because
+//! it also validates the input, runs the pre-fit diagnostics on the whole set (two
+//! 3×3 eigenvalue problems and the rigid-consistency check), computes a residual
+//! per pair, and with more than three pairs an SVD for the reflection check.
 
 use serde::{Deserialize, Serialize};
 

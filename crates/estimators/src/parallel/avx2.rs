@@ -94,6 +94,7 @@ impl<const WEIGHTED: bool, const NORM: bool, const SCATTER: bool> NullaryFnOnce
         let mul = |a, b| simd.mul_f64x4(a, b);
         let add2 = |a: f64x2, b: f64x2| -> f64x2 { cast(simd.sse2._mm_add_pd(cast(a), cast(b))) };
         let mul2 = |a: f64x2, b: f64x2| -> f64x2 { cast(simd.sse2._mm_mul_pd(cast(a), cast(b))) };
+        let sub2 = |a: f64x2, b: f64x2| -> f64x2 { cast(simd.sse2._mm_sub_pd(cast(a), cast(b))) };
         let lane = Lanes(simd);
         let r = &pass.references;
         let reference_u = f64x4(r.source.x, r.source.y, r.source.z, r.target.x);
@@ -113,10 +114,7 @@ impl<const WEIGHTED: bool, const NORM: bool, const SCATTER: bool> NullaryFnOnce
             simd.sse._mm_prefetch::<_MM_HINT_T0>(ahead.cast::<i8>());
             let (s, t) = (&pair.source, &pair.target);
             let u = simd.sub_f64x4(f64x4(s.x, s.y, s.z, t.x), reference_u);
-            let c: f64x2 = cast(
-                simd.sse2
-                    ._mm_sub_pd(cast(f64x2(t.y, t.z)), cast(reference_c)),
-            );
+            let c = sub2(f64x2(t.y, t.z), reference_c);
             let (wu, wc) = if WEIGHTED {
                 let w = weights[index];
                 w_sum += w;
