@@ -24,11 +24,12 @@
 //! residuals, the module has an allocation-free hot path for composite methods
 //! (RANSAC hypotheses, local refits, Monte Carlo): [`kabsch_into`] (and
 //! [`kabsch_into_with`]) and [`fit_moments`] / [`fit_cross_moments`] write a
-//! [`RigidFit`] and nothing else. On 32 pairs `kabsch_into` takes about 0.25–0.29
-//! µs, 2.4–3.1× less than a plain nalgebra implementation (centroids, covariance,
+//! [`RigidFit`] and nothing else. On 32 pairs `kabsch_into` takes about 0.23 µs,
+//! about 3.0–3.2× less than a plain nalgebra implementation (centroids, covariance,
 //! `Matrix3::svd`, determinant fix), and `estimate` about 4 µs, most of it the
 //! pre-fit checks (every pairwise distance compared between the frames) and the
-//! residuals (`kabsch-vs-plain-nalgebra` in `benches/estimators.rs`).
+//! residuals (`kabsch-vs-plain-nalgebra` in `benches/estimators.rs`; the README
+//! gives every measured run).
 
 use framereg_core::{
     Diagnostics, Estimator, Isometry3, PairMoments, Point3, PointPair, Problem, Registration,
