@@ -10,7 +10,7 @@
 //! A naive one-pass formula `Σ w q pᵀ − W c_q c_pᵀ` loses every digit when the
 //! coordinates sit far from the origin (near 1e9, the products are 1e18 and the
 //! spread drowns in their rounding). The sums here are taken about a *reference
-//! point* (the first pair) instead of the origin, so the cancellation is only
+//! point* (the first pair of positive weight) instead of the origin, so the cancellation is only
 //! between numbers of the size of the spread: the result is as exact as a two-pass
 //! (centre first, then sum) computation to within a small factor, at the cost of
 //! one pass. Partial sums taken about the same reference merge exactly
@@ -71,17 +71,40 @@ impl PairMoments {
     }
 
     /// The reference points [`accumulate`](Self::accumulate) uses: the first pair
-    /// (the origin when there is none).
-    pub fn default_references(pairs: &[PointPair]) -> (Point3, Point3) {
+    /// that takes part in the fit — the first of positive weight when `weights`
+    /// is given, the first pair otherwise, and the first pair when no weight is
+    /// positive (the origin when there is no pair).
+    ///
+    /// The sums are taken about this point so that coordinates far from the
+    /// origin keep their digits; a reference far from the points that count
+    /// would bring the cancellation back. A row switched off with weight 0 (a
+    /// typo of 1e9 mm, say) must therefore not be the reference.
+    ///
+    /// ```
+    /// use framereg_core::{PairMoments, Point3, PointPair};
+    /// let pairs = [
+    ///     PointPair::from_arrays([1e9, 2e9, 3e9], [5.0, 5.0, 5.0]),
+    ///     PointPair::from_arrays([1.0, 2.0, 3.0], [4.0, 5.0, 6.0]),
+    /// ];
+    /// let (source, target) = PairMoments::default_references(&pairs, Some(&[0.0, 1.0]));
+    /// assert_eq!((source, target), (Point3::new(1.0, 2.0, 3.0), Point3::new(4.0, 5.0, 6.0)));
+    /// assert_eq!(PairMoments::default_references(&pairs, None).0.x, 1e9);
+    /// ```
+    pub fn default_references(pairs: &[PointPair], weights: Option<&[f64]>) -> (Point3, Point3) {
+        let first_counted = weights
+            .and_then(|weights| weights.iter().position(|&w| w > 0.0))
+            .unwrap_or(0);
         pairs
-            .first()
+            .get(first_counted)
+            .or(pairs.first())
             .map_or((Point3::origin(), Point3::origin()), |p| {
                 (p.source, p.target)
             })
     }
 
     /// The moments of `pairs` (weighted when `weights` is given; one weight per
-    /// pair, already validated), in one pass, about the first pair.
+    /// pair, already validated), in one pass, about the first pair of positive
+    /// weight ([`default_references`](Self::default_references)).
     ///
     /// ```
     /// use framereg_core::{PairMoments, PointPair};
@@ -94,7 +117,7 @@ impl PairMoments {
     /// assert_eq!(moments.target_centroid().x, 2.0);
     /// ```
     pub fn accumulate(pairs: &[PointPair], weights: Option<&[f64]>) -> Self {
-        let (source_reference, target_reference) = Self::default_references(pairs);
+        let (source_reference, target_reference) = Self::default_references(pairs, weights);
         Self::accumulate_about(pairs, weights, source_reference, target_reference)
     }
 
@@ -300,7 +323,7 @@ mod tests {
                 PointPair::from_arrays([f, f * f, 1.0 - f], [2.0 * f, f, f * 0.5])
             })
             .collect();
-        let (sr, tr) = PairMoments::default_references(&pairs);
+        let (sr, tr) = PairMoments::default_references(&pairs, None);
         let whole = PairMoments::accumulate(&pairs, None);
         let left = PairMoments::accumulate_about(&pairs[..4], None, sr, tr);
         let right = PairMoments::accumulate_about(&pairs[4..], None, sr, tr);

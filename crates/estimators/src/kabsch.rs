@@ -12,7 +12,8 @@
 //!    reflection case; Arun et al. 1987 Eq. 13, whose `X = V Uᵀ` is for the
 //!    transposed `H`; Umeyama 1991 Eqs. 39–40 with `c = 1`).
 //!
-//! The moments come from one pass over the pairs taken about the first pair
+//! The moments come from one pass over the pairs taken about the first pair of
+//! positive weight
 //! ([`PairMoments`]), in parallel for large inputs ([`crate::parallel`]); the
 //! rotation from the shared kernel [`best_rotation`], a one-sided Jacobi SVD that
 //! also gives the singular values and `det(U Vᵀ)`. A fit that wanted a reflection

@@ -298,6 +298,44 @@ fn coordinates_from_micrometres_to_gigametres() {
     }
 }
 
+/// A row switched off with weight 0 may hold anything finite — a typo of 1e9 —
+/// and must not cost the fit a digit: the sums are taken about the first pair of
+/// positive weight, not about the first row. (About the first row, Umeyama's scale
+/// came out 0.55 instead of 1 on this data, and every method warned that the
+/// target spread 0.74 times as far as the source.)
+#[test]
+fn a_far_row_switched_off_with_weight_zero_costs_no_digits() {
+    let mut rng = rng(18);
+    for info in framereg_estimators::registry::methods() {
+        let estimator = framereg_estimators::registry::create(&info.name, &[]).unwrap();
+        for _ in 0..5 {
+            let (truth, cloud) = cloud_at(&mut rng, 1e3, 1e3, 20);
+            let typo = PointPair::from_arrays([1e9, 2e9, 3e9], [5.0, 5.0, 5.0]);
+            let pairs: Vec<PointPair> = std::iter::once(typo).chain(cloud).collect();
+            let weights: Vec<f64> = (0..pairs.len())
+                .map(|i| if i == 0 { 0.0 } else { 1.0 })
+                .collect();
+            let problem = Problem::new(&pairs).with_weights(&weights);
+            let registration = estimator.estimate(&problem).unwrap();
+            let name = &info.name;
+            let rotation = rotation_error(&registration.target_from_source, &truth);
+            let translation = translation_error(&registration.target_from_source, &truth) / 1e3;
+            assert!(rotation < 1e-12, "{name}: rotation {rotation:e}");
+            assert!(translation < 1e-12, "{name}: translation {translation:e}");
+            assert!(
+                (registration.scale - 1.0).abs() < 1e-12,
+                "{name}: scale {}",
+                registration.scale
+            );
+            assert!(
+                registration.diagnostics.warnings.is_empty(),
+                "{name}: {:?}",
+                registration.diagnostics.warnings
+            );
+        }
+    }
+}
+
 /// A cloud 1e3 across sitting 1e9 from the origin.
 ///
 /// The bound: the source points are exact by definition, but the noiseless targets

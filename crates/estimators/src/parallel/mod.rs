@@ -2,7 +2,7 @@
 //! same bits whatever the number of threads.
 //!
 //! [`accumulate_moments`] computes the same sums as
-//! [`PairMoments::accumulate`] (about the first pair, so that coordinates near 1e9
+//! [`PairMoments::accumulate`] (about the first pair of positive weight, so that coordinates near 1e9
 //! keep their digits: see [`framereg_core::moments`]) with a faster inner loop and,
 //! above [`PARALLEL_CROSSOVER`] pairs, on the rayon thread pool.
 //! [`accumulate_cross_moments`] gathers only what a fit needs (no scatter
@@ -98,7 +98,7 @@ impl Parallelism {
     }
 }
 
-/// The moments of `pairs` about the first pair, as
+/// The moments of `pairs` about the first pair of positive weight, as
 /// [`PairMoments::accumulate`] computes them (to within rounding, ~1e-15
 /// relative), in parallel from [`PARALLEL_CROSSOVER`] pairs on.
 ///
@@ -235,7 +235,7 @@ impl CrossMoments {
     }
 }
 
-/// The [`CrossMoments`] of `pairs` about the first pair, in one pass (parallel from
+/// The [`CrossMoments`] of `pairs` about the first pair of positive weight, in one pass (parallel from
 /// [`PARALLEL_CROSSOVER`] pairs on), without allocating.
 ///
 /// ```
@@ -264,14 +264,15 @@ pub fn accumulate_cross_moments_with(
     sums.into_moments(source_reference, target_reference)
 }
 
-/// The sums `S` of `pairs` about the first pair, with the two reference points.
+/// The sums `S` of `pairs` about the first pair of positive weight, with the two
+/// reference points.
 #[inline(always)]
 fn one_pass<S: BlockSums>(
     pairs: &[PointPair],
     weights: Option<&[f64]>,
     parallelism: Parallelism,
 ) -> (S, Point3, Point3) {
-    let (source_reference, target_reference) = default_references(pairs);
+    let (source_reference, target_reference) = default_references(pairs, weights);
     let pass = Pass::new(source_reference, target_reference);
     let sums = reduce(pairs, weights, &pass, parallelism.splits(pairs.len()));
     (sums, source_reference, target_reference)
@@ -294,12 +295,20 @@ impl Pass {
     }
 }
 
-/// The reference points [`PairMoments::accumulate`] uses: the first pair (the
-/// origin when there is none). (Its own copy, so that it inlines.)
+/// The reference points [`PairMoments::accumulate`] uses
+/// ([`PairMoments::default_references`]): the first pair of positive weight, the
+/// first pair when unweighted or when no weight is positive, the origin when there
+/// is no pair. (Its own copy, so that it inlines.)
 #[inline(always)]
-fn default_references(pairs: &[PointPair]) -> (Point3, Point3) {
+fn default_references(pairs: &[PointPair], weights: Option<&[f64]>) -> (Point3, Point3) {
+    let first_counted = match weights {
+        // Nearly always the first weight: one comparison.
+        Some(weights) => weights.iter().position(|&w| w > 0.0).unwrap_or(0),
+        None => 0,
+    };
     pairs
-        .first()
+        .get(first_counted)
+        .or(pairs.first())
         .map_or((Point3::origin(), Point3::origin()), |p| {
             (p.source, p.target)
         })
@@ -513,7 +522,7 @@ mod tests {
         pairs: &[PointPair],
         weights: Option<&[f64]>,
     ) -> S {
-        let (source, target) = default_references(pairs);
+        let (source, target) = default_references(pairs, weights);
         let pass = Pass {
             references: PointPair::new(source, target),
             inner_loop,
@@ -584,7 +593,7 @@ mod tests {
                     "{count} pairs, spread {spread:e}, weighted: {}",
                     w.is_some()
                 );
-                let (s, t) = default_references(&pairs);
+                let (s, t) = default_references(&pairs, w);
                 let full = |k| moment_bits(&sums_with::<FullSums>(k, &pairs, w).into_moments(s, t));
                 let cross =
                     |k| cross_bits(&sums_with::<CrossSums>(k, &pairs, w).into_moments(s, t));

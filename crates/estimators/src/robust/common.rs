@@ -91,9 +91,10 @@ pub(crate) fn base_weight(weights: Option<&[f64]>, index: usize) -> f64 {
 /// The pairs as offsets from the first pair, one array per coordinate
 /// (structure of arrays), for the passes a reweighting method repeats every
 /// iteration: squared residuals and weighted moments in loops the compiler can
-/// keep in vector registers. The sums are taken about the first pair, as
-/// [`PairMoments`](framereg_core::PairMoments) takes them, so that coordinates far
-/// from the origin keep their digits.
+/// keep in vector registers. The sums are taken about the first pair of positive
+/// base weight, as [`PairMoments`](framereg_core::PairMoments) takes them, so that
+/// coordinates far from the origin keep their digits (a row switched off with
+/// weight 0 may lie anywhere).
 #[derive(Debug, Clone)]
 pub(crate) struct CentredPairs {
     source_reference: Point3,
@@ -105,12 +106,9 @@ pub(crate) struct CentredPairs {
 }
 
 impl CentredPairs {
-    pub(crate) fn new(pairs: &[PointPair]) -> Self {
-        let (source_reference, target_reference) = pairs
-            .first()
-            .map_or((Point3::origin(), Point3::origin()), |p| {
-                (p.source, p.target)
-            });
+    pub(crate) fn new(pairs: &[PointPair], weights: Option<&[f64]>) -> Self {
+        let (source_reference, target_reference) =
+            framereg_core::PairMoments::default_references(pairs, weights);
         let column = |f: &dyn Fn(&PointPair) -> f64| pairs.iter().map(f).collect::<Vec<f64>>();
         let (sr, tr) = (source_reference, target_reference);
         Self {

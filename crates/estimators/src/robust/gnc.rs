@@ -309,7 +309,7 @@ impl Estimator for Gnc {
         // The least-squares start and μ₀.
         let start = fit_moments(&moments);
         let mut current = start.target_from_source;
-        let centred = CentredPairs::new(pairs);
+        let centred = CentredPairs::new(pairs, weights);
         let base: Vec<f64> = (0..n).map(|i| base_weight(weights, i)).collect();
         let mut r2 = Vec::with_capacity(n);
         centred.squared_residuals(&current, &mut r2);

@@ -362,7 +362,7 @@ impl Estimator for Irls {
         let start = fit_moments(&moments);
         let mut current = problem.initial_guess().unwrap_or(start.target_from_source);
         let mut reflection = start.rotation.reflection();
-        let centred = CentredPairs::new(pairs);
+        let centred = CentredPairs::new(pairs, weights);
         let base: Vec<f64> = (0..pairs.len()).map(|i| base_weight(weights, i)).collect();
         let mut residuals = Vec::with_capacity(pairs.len());
         let mut fit_weights = vec![0.0; pairs.len()];
