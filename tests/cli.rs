@@ -465,6 +465,37 @@ fn collinear_points_fail_for_every_method() {
     }
 }
 
+/// Five well-spread pairs whose first three are collinear: three-point's default
+/// triple is degenerate, the set is not. The message names the triple's pairs and
+/// lines (not the whole file) and the way out, which works.
+#[test]
+fn a_collinear_first_triple_names_its_pairs_and_the_way_out() {
+    let text =
+        format!("{HEADER}\n0,0,0,10,0,0\n1,1,1,11,1,1\n2,2,2,12,2,2\n5,0,0,15,0,0\n0,5,3,10,5,3\n");
+    let message = register_fails("collinear-triple", &text, &["-m", "three-point"]);
+    assert_mentions(
+        &message,
+        &[
+            "pair 0 (line 2), pair 1 (line 3), pair 2 (line 4)",
+            "source points",
+            "collinear",
+            "--param triple=best",
+        ],
+    );
+    assert!(!message.contains("5 pairs on lines"), "{message}");
+    let scratch = Scratch::new("cli", "collinear-triple-best");
+    let file = scratch.write("pairs.csv", &text);
+    let output = framereg(&[
+        "register",
+        p(&file),
+        "-m",
+        "three-point",
+        "--param",
+        "triple=best",
+    ]);
+    assert_success(&output);
+}
+
 fn weighted(weights: [&str; 4]) -> String {
     let mut text = format!("{HEADER},weight\n");
     let rows = [

@@ -244,7 +244,12 @@ fn explain(error: &RegistrationError, input: &PairsFile, method: &str, min: usiz
             Location::file(file),
             format!("all {pairs} weights are zero; at least {min} pairs need a positive weight"),
         ),
-        RegistrationError::Degenerate { frame, kind, ratio } => {
+        RegistrationError::Degenerate {
+            frame,
+            kind,
+            ratio,
+            triple,
+        } => {
             let why = match kind {
                 Degeneracy::Coincident => format!(
                     "coincident (RMS spread over distance from the origin {ratio:.3e}): they \
@@ -255,15 +260,33 @@ fn explain(error: &RegistrationError, input: &PairsFile, method: &str, min: usiz
                      undetermined"
                 ),
             };
-            CliError::input(
-                Location::file(file),
-                format!(
-                    "cannot register: the {frame} points (columns {}, {}) are {why}; measure \
-                     points that span a triangle",
-                    frame_columns(*frame),
-                    describe_lines(input)
+            match triple {
+                // The whole set may be fine: name the triple and the way out.
+                Some(triple) => CliError::input(
+                    Location::file(file),
+                    format!(
+                        "cannot register: the triple {method} uses, {}, has {frame} points \
+                         (columns {}) that are {why}; reorder the file so that its first \
+                         three pairs span a triangle, or let {method} pick the best-conditioned \
+                         triple with --param triple=best",
+                        triple
+                            .iter()
+                            .map(|&index| input.describe_pair(index))
+                            .collect::<Vec<_>>()
+                            .join(", "),
+                        frame_columns(*frame),
+                    ),
                 ),
-            )
+                None => CliError::input(
+                    Location::file(file),
+                    format!(
+                        "cannot register: the {frame} points (columns {}, {}) are {why}; \
+                         measure points that span a triangle",
+                        frame_columns(*frame),
+                        describe_lines(input)
+                    ),
+                ),
+            }
         }
         RegistrationError::UnknownMethod { .. } | RegistrationError::InvalidParameter { .. } => {
             CliError::usage(error.to_string())

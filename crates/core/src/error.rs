@@ -128,8 +128,9 @@ pub enum RegistrationError {
 
     /// The points cannot determine a rotation.
     #[error(
-        "{frame} points are {kind}: spread ratio {ratio:.3e} (singular values of the centred \
-         points, smallest useful over largest); spread the points out in a triangle"
+        "{frame} points{} are {kind}: spread ratio {ratio:.3e} (singular values of the \
+         centred points, smallest useful over largest); spread the points out in a triangle",
+        triple_suffix(.triple)
     )]
     Degenerate {
         /// The frame whose points are degenerate.
@@ -139,6 +140,10 @@ pub enum RegistrationError {
         /// The unit-free figure that decided it: σ₂/σ₁ for collinear, the RMS spread
         /// over the distance from the origin for coincident.
         ratio: f64,
+        /// The 0-based indices of the three pairs tested when a method fits a
+        /// triple of the input (`ThreePoint` in framereg-estimators), whose other
+        /// points may be well spread; `None` when the whole point set was tested.
+        triple: Option<[usize; 3]>,
     },
 
     /// A consensus method found no model with enough support.
@@ -176,6 +181,11 @@ pub enum RegistrationError {
         /// The names the registry knows, comma separated.
         known: String,
     },
+}
+
+/// " (pairs 0, 1, 2)" for a degenerate triple, nothing for a whole point set.
+fn triple_suffix(triple: &Option<[usize; 3]>) -> String {
+    triple.map_or_else(String::new, |[a, b, c]| format!(" (pairs {a}, {b}, {c})"))
 }
 
 impl RegistrationError {

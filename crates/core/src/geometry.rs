@@ -121,7 +121,12 @@ impl PointSetGeometry {
     /// [`RegistrationError::Degenerate`] for coincident or collinear points.
     pub fn require_fit(&self, frame: Frame) -> Result<(), RegistrationError> {
         match self.degeneracy() {
-            Some((kind, ratio)) => Err(RegistrationError::Degenerate { frame, kind, ratio }),
+            Some((kind, ratio)) => Err(RegistrationError::Degenerate {
+                frame,
+                kind,
+                ratio,
+                triple: None,
+            }),
             None => Ok(()),
         }
     }

@@ -280,8 +280,9 @@ impl Estimator for ThreePoint {
     /// # Errors
     /// Those of [`Problem::validate`] and
     /// [`Diagnostics::prefit`](framereg_core::Diagnostics::prefit), and
-    /// [`RegistrationError::Degenerate`] naming the frame when the chosen triple is
-    /// coincident or collinear even though the whole set is not.
+    /// [`RegistrationError::Degenerate`] naming the frame and the triple's pairs
+    /// when the chosen triple is coincident or collinear even though the whole set
+    /// is not.
     fn estimate(&self, problem: &Problem<'_>) -> Result<Registration, RegistrationError> {
         problem.validate(self.min_pairs())?;
         let pairs = problem.pairs();
@@ -299,7 +300,17 @@ impl Estimator for ThreePoint {
             })?;
         let source = indices.map(|i| pairs[i].source);
         let target = indices.map(|i| pairs[i].target);
-        let solution = solve(source, target)?;
+        let solution = solve(source, target).map_err(|error| match error {
+            RegistrationError::Degenerate {
+                frame, kind, ratio, ..
+            } => RegistrationError::Degenerate {
+                frame,
+                kind,
+                ratio,
+                triple: Some(indices),
+            },
+            other => other,
+        })?;
 
         // The whole set may be well spread while the triple is not: say so once.
         let ratios = [
@@ -507,7 +518,12 @@ impl Triangle {
             trace: (v1.norm_squared() + v2.norm_squared() + v3.norm_squared()) / 3.0,
             product: normal.norm_squared() / 3.0,
         };
-        let degenerate = |kind, ratio| RegistrationError::Degenerate { frame, kind, ratio };
+        let degenerate = |kind, ratio| RegistrationError::Degenerate {
+            frame,
+            kind,
+            ratio,
+            triple: None,
+        };
 
         // Coincident: RMS spread ≤ COINCIDENT_RATIO · distance of the centroid from
         // the origin, compared squared.
