@@ -3,6 +3,7 @@
 //! results whatever the threading.
 
 use framereg_core::metrics::{orthogonality_defect, rotation_error, translation_error};
+use framereg_core::reflection::EXACTLY_PLANAR_RATIO;
 use framereg_core::testkit::{conformance, pairs_through, random_isometry, random_points};
 use framereg_core::{
     Degeneracy, Estimator, Field, Frame, Isometry3, Point3, PointPair, Problem, ReflectionCause,
@@ -255,6 +256,66 @@ fn nearly_planar_data_wanting_a_reflection_is_put_down_to_planarity() {
             |w| matches!(w, Warning::Reflection(r) if r.cause == ReflectionCause::NearlyPlanar)
         )
     );
+}
+
+/// A flat fixture measured in both frames to micrometres (±500 mm, 10 µm of
+/// noise across the plane's thickness in each frame): σ₃/σ₁ ≈ (δ/L)² ≈ 4e-10,
+/// and about half of such sets want a reflection from the noise alone. Each of
+/// them above the exactly-planar cut must be reported as nearly planar, not
+/// silently folded — as they were while the cut sat at σ₃/σ₁ = 1e-9; and an
+/// exactly planar set, whose σ₃ is rounding, never is.
+#[test]
+fn a_flat_fixture_measured_to_micrometres_reports_its_noise_driven_reflections() {
+    let mut rng = rng(58);
+    let mut newly_reported = 0;
+    for _ in 0..60 {
+        let truth = random_isometry(&mut rng, 500.0);
+        let flat = |rng: &mut ChaCha8Rng| Vector3::new(0.0, 0.0, rng.random_range(-0.01..0.01));
+        let pairs: Vec<PointPair> = (0..10)
+            .map(|_| {
+                let point = Point3::new(
+                    rng.random_range(-500.0..500.0),
+                    rng.random_range(-500.0..500.0),
+                    0.0,
+                );
+                let source = point + flat(&mut rng);
+                PointPair::new(source, truth * (point + flat(&mut rng)))
+            })
+            .collect();
+        let registration = Kabsch::new().estimate(&Problem::new(&pairs)).unwrap();
+        assert_proper(&registration);
+        let fit = fit_moments(&accumulate_moments(&pairs, None));
+        let [s1, _, s3] = fit.rotation.singular_values;
+        let ratio = s3 / s1;
+        let reflection = registration.diagnostics.reflection;
+        if fit.rotation.determinant_sign < 0.0 && ratio > EXACTLY_PLANAR_RATIO {
+            let report = reflection.expect("reported");
+            assert_eq!(report.cause, ReflectionCause::NearlyPlanar, "{report:?}");
+            if ratio < 1e-9 {
+                newly_reported += 1;
+            }
+        } else {
+            assert!(reflection.is_none(), "σ₃/σ₁ = {ratio:e}: {reflection:?}");
+        }
+    }
+    assert!(newly_reported >= 10, "only {newly_reported} of 60");
+
+    // Exactly planar (a tilted plane, then rounded): the sign of σ₃ is a coin flip
+    // of rounding, and nothing is reported.
+    for _ in 0..200 {
+        let truth = random_isometry(&mut rng, 500.0);
+        let (u, v) = (Vector3::new(0.6, 0.8, 0.0), Vector3::new(-0.48, 0.36, 0.8));
+        let pairs: Vec<PointPair> = (0..50)
+            .map(|_| {
+                let source = Point3::from(
+                    u * rng.random_range(-500.0..500.0) + v * rng.random_range(-500.0..500.0),
+                );
+                PointPair::new(source, truth * source)
+            })
+            .collect();
+        let registration = Kabsch::new().estimate(&Problem::new(&pairs)).unwrap();
+        assert!(registration.diagnostics.reflection.is_none());
+    }
 }
 
 #[test]
