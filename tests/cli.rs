@@ -510,6 +510,45 @@ fn weighted(weights: [&str; 4]) -> String {
     text
 }
 
+/// A typo row switched off with weight 0 first in the file: every method fits
+/// the other pairs exactly (Umeyama's scale stays 1), no warning is raised, and
+/// the RMS and largest residual are over the fitted pairs, while the row's own
+/// residual is still listed in input order.
+#[test]
+fn a_far_row_of_weight_zero_changes_nothing_but_its_own_residual() {
+    let mut text = format!("{HEADER},weight\n1e9,2e9,3e9,5,5,5,0\n");
+    for pair in exact_pairs() {
+        let (s, t) = (pair.source, pair.target);
+        text.push_str(&format!(
+            "{},{},{},{},{},{},1\n",
+            s.x, s.y, s.z, t.x, t.y, t.z
+        ));
+    }
+    let scratch = Scratch::new("cli", "far-zero-weight");
+    let input = scratch.write("pairs.csv", &text);
+    for method in ["kabsch", "umeyama", "horn", "three-point", "ransac", "irls"] {
+        let output = framereg(&["register", p(&input), "--json", "-m", method]);
+        assert_success(&output);
+        assert!(
+            !stderr(&output).contains("warning"),
+            "{method}: {}",
+            stderr(&output)
+        );
+        let value = json(&stdout(&output));
+        assert!((f64_at(&value, "/scale") - 1.0).abs() < 1e-12, "{method}");
+        assert!(f64_at(&value, "/rms") < 1e-9, "{method}: {}", value["rms"]);
+        assert!(f64_at(&value, "/max_residual") < 1e-9, "{method}");
+        assert!(f64_at(&value, "/residuals/0") > 1e9, "{method}");
+        assert_eq!(value["inliers"][0], false, "{method}");
+        assert_eq!(value["inliers"][1], true, "{method}");
+    }
+    let report = stdout(&framereg(&["register", p(&input)]));
+    assert!(
+        report.contains("over the 5 pairs of positive weight"),
+        "{report}"
+    );
+}
+
 #[test]
 fn negative_weight() {
     let message = register_fails("negative-weight", &weighted(["1", "1", "-2", "1"]), &[]);

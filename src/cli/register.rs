@@ -58,7 +58,8 @@ A minimal PAIRS.csv:
 
 JSON fields: method, n_pairs, target_from_source {rotation (3x3, row-major), \
 translation}, scale, rms, max_residual, residuals (input order), inliers (null \
-unless the method classifies), weights (a robust method's final per-pair \
+unless the method classifies or some weights are 0; rms and max_residual are \
+over the inliers then), weights (a robust method's final per-pair \
 weights; null otherwise), diagnostics (warnings as strings, geometry, \
 consistency, reflection, triangle, ...).
 
@@ -328,10 +329,15 @@ fn readable_report(registration: &Registration, input: &PairsFile) -> String {
         &registration.target_from_source,
         registration.scale,
     ));
-    let over = if registration.inliers.is_some() {
-        format!(" (over {} inliers)", registration.inlier_count())
-    } else {
-        String::new()
+    // A robust method reports its own weights and inliers; any other method has a
+    // mask only when some weights were zero, and those pairs were left out.
+    let over = match (&registration.inliers, &registration.weights) {
+        (Some(_), Some(_)) => format!(" (over {} inliers)", registration.inlier_count()),
+        (Some(_), None) => format!(
+            " (over the {} pairs of positive weight)",
+            registration.inlier_count()
+        ),
+        (None, _) => String::new(),
     };
     out.push_str(&format!(
         "\nRMS residual:     {} mm{over}\nlargest residual: {} mm\n",
@@ -344,7 +350,11 @@ fn readable_report(registration: &Registration, input: &PairsFile) -> String {
             header.push("weight");
         }
         if registration.inliers.is_some() {
-            header.push("inlier");
+            header.push(if registration.weights.is_some() {
+                "inlier"
+            } else {
+                "fitted"
+            });
         }
         header.push("residual mm");
         let mut table = Table::new(&header);

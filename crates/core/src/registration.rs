@@ -23,7 +23,9 @@ pub struct Registration {
     pub scale: f64,
     /// `|scale · R pᵢ + t − qᵢ|` for every pair, in input order.
     pub residuals: Vec<f64>,
-    /// Which pairs the method trusted, in input order (robust methods only).
+    /// Which pairs the method trusted, in input order: set by robust methods, and
+    /// by every method given zero weights (the pairs of positive weight; see
+    /// [`leaving_out_zero_weights`](Self::leaving_out_zero_weights)).
     pub inliers: Option<Vec<bool>>,
     /// The final per-pair weights a robust method settled on, in input order.
     pub weights: Option<Vec<f64>>,
@@ -82,6 +84,51 @@ impl Registration {
         self
     }
 
+    /// The same registration with the pairs of zero weight left out of the RMS and
+    /// maximum residual: a row switched off with weight 0 (a typo, a check point)
+    /// keeps its residual in [`residuals`](Self::residuals), but the fit figures
+    /// describe the pairs that were fitted. When `weights` holds a weight that is
+    /// not positive, the inlier mask becomes (or is narrowed to) the pairs of
+    /// positive weight; otherwise nothing changes.
+    ///
+    /// ```
+    /// use framereg_core::{
+    ///     Diagnostics, Isometry3, PairMoments, PointPair, Problem, Registration, ScaleModel,
+    /// };
+    /// let pairs = [
+    ///     PointPair::from_arrays([0.0, 0.0, 0.0], [0.0, 0.0, 0.0]),
+    ///     PointPair::from_arrays([1.0, 0.0, 0.0], [1.0, 0.0, 0.0]),
+    ///     PointPair::from_arrays([0.0, 1.0, 0.0], [0.0, 1.0, 0.0]),
+    ///     PointPair::from_arrays([1e9, 0.0, 0.0], [5.0, 0.0, 0.0]), // switched off
+    /// ];
+    /// let weights = [1.0, 1.0, 1.0, 0.0];
+    /// let problem = Problem::new(&pairs).with_weights(&weights);
+    /// let moments = PairMoments::accumulate(&pairs, Some(&weights));
+    /// let diagnostics = Diagnostics::prefit(&problem, &moments, ScaleModel::Rigid)?;
+    /// let registration = Registration::new("identity", Isometry3::identity(), 1.0, &pairs, diagnostics)
+    ///     .leaving_out_zero_weights(Some(&weights));
+    /// assert_eq!((registration.rms(), registration.max_residual()), (0.0, 0.0));
+    /// assert_eq!(registration.residuals[3], 1e9 - 5.0);
+    /// assert_eq!(registration.inliers, Some(vec![true, true, true, false]));
+    /// # Ok::<(), framereg_core::RegistrationError>(())
+    /// ```
+    #[must_use]
+    pub fn leaving_out_zero_weights(mut self, weights: Option<&[f64]>) -> Self {
+        let Some(weights) = weights else {
+            return self;
+        };
+        if weights.iter().all(|&w| w > 0.0) {
+            return self;
+        }
+        let n = self.residuals.len();
+        let positive = (0..n).map(|i| weights.get(i).is_some_and(|&w| w > 0.0));
+        let mask = match self.inliers.take() {
+            Some(mask) => mask.iter().zip(positive).map(|(&a, b)| a && b).collect(),
+            None => positive.collect(),
+        };
+        self.with_inliers(mask)
+    }
+
     /// The same registration with the per-pair weights a robust method settled on.
     #[must_use]
     pub fn with_weights(mut self, weights: Vec<f64>) -> Self {
@@ -105,12 +152,14 @@ impl Registration {
         self.diagnostics.max_residual = counted.iter().copied().fold(0.0, f64::max);
     }
 
-    /// RMS residual (over the inliers when a mask is set).
+    /// RMS residual, unweighted, over the inliers when a mask is set (so never over
+    /// pairs of zero weight), over every pair otherwise.
     pub fn rms(&self) -> f64 {
         self.diagnostics.rms
     }
 
-    /// Largest residual (over the inliers when a mask is set).
+    /// Largest residual, over the inliers when a mask is set (so never over pairs of
+    /// zero weight), over every pair otherwise.
     pub fn max_residual(&self) -> f64 {
         self.diagnostics.max_residual
     }

@@ -103,13 +103,10 @@ impl Estimator for Horn {
             moments.target_centroid().coords - rotation * moments.source_centroid().coords;
         let target_from_source = Isometry3::from_parts(Translation3::from(translation), rotation);
         let diagnostics = diagnostics.with_reflection(ReflectionReport::check(&cross_covariance));
-        Ok(Registration::new(
-            Self::NAME,
-            target_from_source,
-            1.0,
-            pairs,
-            diagnostics,
-        ))
+        Ok(
+            Registration::new(Self::NAME, target_from_source, 1.0, pairs, diagnostics)
+                .leaving_out_zero_weights(problem.weights()),
+        )
     }
 }
 

@@ -121,7 +121,8 @@ impl Estimator for Kabsch {
             1.0,
             problem.pairs(),
             diagnostics,
-        ))
+        )
+        .leaving_out_zero_weights(problem.weights()))
     }
 }
 

@@ -341,7 +341,8 @@ impl Estimator for ThreePoint {
             1.0,
             pairs,
             diagnostics,
-        ))
+        )
+        .leaving_out_zero_weights(problem.weights()))
     }
 }
 

@@ -120,7 +120,8 @@ impl Estimator for Umeyama {
             fit.scale,
             problem.pairs(),
             diagnostics,
-        ))
+        )
+        .leaving_out_zero_weights(problem.weights()))
     }
 }
 

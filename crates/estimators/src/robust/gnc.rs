@@ -460,6 +460,7 @@ impl Estimator for Gnc {
         };
         let registration = Registration::new(NAME, current, 1.0, pairs, diagnostics)
             .with_inliers(mask)
+            .leaving_out_zero_weights(weights)
             .with_weights(gnc_weights);
         if converged {
             Ok(registration)

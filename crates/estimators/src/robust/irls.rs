@@ -443,6 +443,7 @@ impl Estimator for Irls {
             .with_extra("last_motion", last_motion);
         let registration = Registration::new(NAME, current, 1.0, pairs, diagnostics)
             .with_inliers(mask)
+            .leaving_out_zero_weights(weights)
             .with_weights(kernel_weights);
         if converged {
             Ok(registration)

@@ -109,7 +109,10 @@ impl Estimator for L1 {
         if largest > 0.0 {
             reweighting.iter_mut().for_each(|w| *w /= largest);
         }
-        let registration = registration.with_inliers(mask).with_weights(reweighting);
+        let registration = registration
+            .with_inliers(mask)
+            .leaving_out_zero_weights(weights)
+            .with_weights(reweighting);
         converged_or_best(registration, &outcome)
     }
 }

@@ -114,6 +114,7 @@ impl Estimator for Minimax {
         let registration =
             Registration::new(NAME, outcome.target_from_source, 1.0, pairs, diagnostics)
                 .with_inliers(mask)
+                .leaving_out_zero_weights(problem.weights())
                 .with_weights(support);
         converged_or_best(registration, &outcome)
     }

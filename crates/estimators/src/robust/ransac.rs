@@ -965,6 +965,7 @@ impl Estimator for Ransac {
         let registration =
             Registration::new(NAME, fitted.target_from_source, 1.0, pairs, diagnostics)
                 .with_inliers(fitted_mask)
+                .leaving_out_zero_weights(weights)
                 .with_weights(final_weights);
         if converged {
             Ok(registration)
