@@ -681,7 +681,9 @@ fn non_numeric_field_names_line_and_column() {
     let text = format!("{HEADER}\n0,0,0,0,0,0\n\n1,0,0,1,0,0\n0,1,0,0,1.2.3,0\n");
     let message = register_fails("non-numeric", &text, &[]);
     assert!(
-        message.contains("pairs.csv, line 5, column 5 (dst_y): \"1.2.3\" is not a number"),
+        message.contains(
+            "pairs.csv, line 5, column 5 (dst_y): pair 2 has \"1.2.3\", which is not a number"
+        ),
         "{message}"
     );
 }
@@ -691,7 +693,7 @@ fn empty_field_names_line_and_column() {
     let text = format!("{HEADER}\n0,0,0,0,0,0\n1,0,,1,0,0\n");
     let message = register_fails("empty-field", &text, &[]);
     assert!(
-        message.contains("line 3, column 3 (src_z): empty field"),
+        message.contains("line 3, column 3 (src_z): pair 1 has an empty field"),
         "{message}"
     );
 }
@@ -710,7 +712,7 @@ fn wrong_field_count() {
     let text = format!("{HEADER}\n0,0,0,0,0,0\n1,0,0,1,0\n");
     let message = register_fails("field-count", &text, &[]);
     assert!(
-        message.contains("line 3: 5 fields, but the header on line 1 has 6"),
+        message.contains("line 3: pair 1 has 5 fields, but the header on line 1 has 6"),
         "{message}"
     );
 }
@@ -1185,7 +1187,8 @@ fn ks_reports_bad_input_with_its_location() {
     let output = framereg(&["ks", p(&a), p(&b), "--json"]);
     assert_eq!(output.status.code(), Some(1));
     assert!(
-        stderr(&output).contains("b.csv, line 4, column 1 (x): \"two\" is not a number"),
+        stderr(&output)
+            .contains("b.csv, line 4, column 1 (x): value 1 has \"two\", which is not a number"),
         "{}",
         stderr(&output)
     );

@@ -194,12 +194,13 @@ fn is_skipped(line: &str) -> bool {
     trimmed.is_empty() || trimmed.starts_with('#')
 }
 
-/// Parses CSV text into a header and data rows.
+/// Parses CSV text into a header and data rows; `row_name` is what a data row is
+/// called in messages, with its 0-based index ("pair" in a pairs file: "pair 2").
 ///
 /// # Errors
 /// No header line, an empty or duplicate column name, a malformed quote, or a
 /// data line whose field count differs from the header's.
-pub fn parse_table(file: &str, text: &str) -> Result<Table, CliError> {
+pub fn parse_table(file: &str, text: &str, row_name: &str) -> Result<Table, CliError> {
     let mut header: Option<(usize, Vec<String>)> = None;
     let mut rows = Vec::new();
     for (index, raw) in text.split('\n').enumerate() {
@@ -227,7 +228,9 @@ pub fn parse_table(file: &str, text: &str) -> Result<Table, CliError> {
                     return Err(CliError::input(
                         Location::line(file, line_number),
                         format!(
-                            "{} fields, but the header on line {header_line} has {} columns{hint}",
+                            "{row_name} {} has {} fields, but the header on line {header_line} \
+                             has {} columns{hint}",
+                            rows.len(),
                             fields.len(),
                             columns.len()
                         ),
@@ -293,17 +296,23 @@ impl Table {
             .position(|c| c.eq_ignore_ascii_case(name))
     }
 
-    /// Parses field `column` of `row` as a finite number; `what` names the value
-    /// in the non-finite message (e.g. "pair 4").
+    /// Parses field `column` of `row` as a finite number; `what` names the row in
+    /// the messages (e.g. "pair 4").
     fn number(&self, row: &Row, column: usize, what: &str) -> Result<f64, CliError> {
         let text = &row.fields[column];
         let location = Location::field(&self.file, row.line, column + 1, &self.columns[column]);
         if text.is_empty() {
-            return Err(CliError::input(location, "empty field; expected a number"));
+            return Err(CliError::input(
+                location,
+                format!("{what} has an empty field; expected a number"),
+            ));
         }
-        let value: f64 = text
-            .parse()
-            .map_err(|_| CliError::input(location.clone(), format!("{text:?} is not a number")))?;
+        let value: f64 = text.parse().map_err(|_| {
+            CliError::input(
+                location.clone(),
+                format!("{what} has {text:?}, which is not a number"),
+            )
+        })?;
         if !value.is_finite() {
             return Err(CliError::input(
                 location,
@@ -335,7 +344,7 @@ fn separator_hint(table: &Table) -> String {
 pub fn read_pairs(path: &Path) -> Result<PairsFile, CliError> {
     let name = display_name(path);
     let text = read_text(path)?;
-    pairs_from_table(&parse_table(&name, &text)?)
+    pairs_from_table(&parse_table(&name, &text, "pair")?)
 }
 
 /// The point pairs of a parsed table.
@@ -428,7 +437,7 @@ pub fn pairs_from_table(table: &Table) -> Result<PairsFile, CliError> {
 pub fn read_column(path: &Path, column: Option<&str>) -> Result<ColumnData, CliError> {
     let name = display_name(path);
     let text = read_text(path)?;
-    column_from_table(&parse_table(&name, &text)?, column)
+    column_from_table(&parse_table(&name, &text, "value")?, column)
 }
 
 /// One numeric column of a parsed table (the first when `column` is `None`).
@@ -459,7 +468,8 @@ pub fn column_from_table(table: &Table, column: Option<&str>) -> Result<ColumnDa
     let values = table
         .rows
         .iter()
-        .map(|row| table.number(row, index, &format!("value on line {}", row.line)))
+        .enumerate()
+        .map(|(value, row)| table.number(row, index, &format!("value {value}")))
         .collect::<Result<Vec<f64>, CliError>>()?;
     Ok(ColumnData {
         file: table.file.clone(),
@@ -473,7 +483,7 @@ mod tests {
     use super::*;
 
     fn table(text: &str) -> Result<Table, CliError> {
-        parse_table("t.csv", text)
+        parse_table("t.csv", text, "pair")
     }
 
     fn message(result: Result<impl std::fmt::Debug, CliError>) -> String {
@@ -517,7 +527,10 @@ mod tests {
         let m = message(pairs_from_table(
             &table(&format!("{header}1,2,x,4,5,6\n")).unwrap(),
         ));
-        assert_eq!(m, "t.csv, line 2, column 3 (src_z): \"x\" is not a number");
+        assert_eq!(
+            m,
+            "t.csv, line 2, column 3 (src_z): pair 0 has \"x\", which is not a number"
+        );
         let m = message(pairs_from_table(
             &table(&format!("{header}1,2,3,4,nan,6\n")).unwrap(),
         ));
@@ -526,7 +539,7 @@ mod tests {
             "{m}"
         );
         let m = message(table(&format!("{header}1,2,3,4,5\n")));
-        assert!(m.starts_with("t.csv, line 2: 5 fields"), "{m}");
+        assert!(m.starts_with("t.csv, line 2: pair 0 has 5 fields"), "{m}");
         let m = message(table(&format!("{header}1,2,3,4,5,6,\n")));
         assert!(m.contains("trailing comma"), "{m}");
         let m = message(pairs_from_table(
