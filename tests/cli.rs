@@ -592,6 +592,56 @@ fn too_few_positive_weights() {
     );
 }
 
+/// A flat fixture (±2 mm thick over 400 mm) mirrored with noise: the reflection
+/// is put down to near-planarity, with its own wording, and the readable report
+/// lists the warning as standard error does.
+#[test]
+fn a_nearly_planar_reflection_is_worded_as_noise_and_listed_in_the_report() {
+    let scratch = Scratch::new("cli", "planar-mirror");
+    let mut text = format!("{HEADER}\n");
+    for k in 0..12_u32 {
+        let (x, y) = (
+            f64::from(k % 4) * 130.0 - 200.0,
+            f64::from(k / 4) * 190.0 - 190.0,
+        );
+        let z = [1.5, -2.0, 0.5, -1.0, 2.0, -0.5][k as usize % 6];
+        // Target: the same plane, z flipped, a little noise.
+        let noise = [0.01, -0.02, 0.015, 0.0, -0.01, 0.02][k as usize % 6];
+        text.push_str(&format!(
+            "{x},{y},{z},{},{},{}\n",
+            x + 50.0,
+            y + noise,
+            -z + noise
+        ));
+    }
+    let input = scratch.write("pairs.csv", &text);
+    let output = framereg(&["register", p(&input)]);
+    assert_success(&output);
+    let warnings = stderr(&output);
+    assert_mentions(
+        &warnings,
+        &[
+            "warning: ",
+            "reflection",
+            "nearly planar",
+            "noise can cause this",
+            "sigma3/sigma2 = ",
+        ],
+    );
+    let report = stdout(&output);
+    assert_mentions(
+        &report,
+        &[
+            "1 warning (also on standard error):",
+            "  - the best fit is a reflection",
+        ],
+    );
+    for line in warnings.lines() {
+        let message = line.trim_start_matches("warning: ");
+        assert!(report.contains(message), "{message} not in\n{report}");
+    }
+}
+
 #[test]
 fn reflected_point_set_succeeds_with_a_warning() {
     let scratch = Scratch::new("cli", "mirror");
@@ -610,7 +660,15 @@ fn reflected_point_set_succeeds_with_a_warning() {
     assert_success(&output);
     let warnings = stderr(&output);
     assert!(warnings.starts_with("warning: "), "{warnings}");
-    assert!(warnings.contains("reflection"), "{warnings}");
+    assert_mentions(
+        &warnings,
+        &[
+            "reflection of well-spread points",
+            "almost surely mirrored",
+            "handedness",
+            "sigma3/sigma2 = ",
+        ],
+    );
     let value = json(&fs::read_to_string(&out).unwrap());
     let diagnostics = &value["diagnostics"];
     assert!(diagnostics["reflection"].is_object(), "{diagnostics}");

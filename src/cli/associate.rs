@@ -17,7 +17,7 @@ use super::args::{parse_finite, parse_non_negative};
 use super::csv_input::{display_name, read_text};
 use super::error::CliError;
 use super::output::check_files;
-use super::output::{print, to_json, warn, write_atomically};
+use super::output::{print, to_json, warn, warnings_section, write_atomically};
 use super::pairs::pairs_csv;
 use super::report::rounded;
 
@@ -294,12 +294,7 @@ pub fn run(args: &AssociateArgs) -> Result<(), CliError> {
         };
         print(&to_json(&json)?)
     } else {
-        print(&readable(
-            &association,
-            &streams,
-            &args.output,
-            warnings.len(),
-        ))
+        print(&readable(&association, &streams, &args.output, &warnings))
     }
 }
 
@@ -397,7 +392,7 @@ fn readable(
     association: &Association,
     streams: &Streams,
     output: &std::path::Path,
-    warnings: usize,
+    warnings: &[String],
 ) -> String {
     let summary = association.summary();
     let n = summary.n_pairs;
@@ -457,9 +452,6 @@ fn readable(
         "pairs written to {} (source = estimate positions, destination = reference positions)\n",
         output.display()
     ));
-    if warnings > 0 {
-        let plural = if warnings == 1 { "" } else { "s" };
-        out.push_str(&format!("{warnings} warning{plural} (on standard error)\n"));
-    }
+    out.push_str(&warnings_section(warnings));
     out
 }

@@ -13,7 +13,7 @@ use super::args::parse_param;
 use super::csv_input::display_name;
 use super::error::{CliError, Location};
 use super::json_input::read_json;
-use super::output::{check_files, print, to_json, warn, write_atomically};
+use super::output::{check_files, print, to_json, warn, warnings_section, write_atomically};
 use super::registration_file::{RegistrationFile, RigidTransform};
 use super::report::{fixed, matrix4, transform_block};
 
@@ -220,7 +220,7 @@ pub fn run(args: &AverageArgs) -> Result<(), CliError> {
         }
     } else {
         warn(&warnings);
-        let mut report = readable_report(&mean, &file);
+        let mut report = readable_report(&mean, &file, &warnings);
         if let Some(path) = &args.output {
             report.push_str(&format!("\nJSON written to {}\n", path.display()));
         }
@@ -297,7 +297,7 @@ fn describe_warnings(mean: &Average) -> Vec<String> {
 }
 
 /// The readable report.
-fn readable_report(mean: &Average, file: &AverageFile) -> String {
+fn readable_report(mean: &Average, file: &AverageFile, warnings: &[String]) -> String {
     let mut out = String::new();
     let weighted = if file.weights.is_some() {
         ", weighted"
@@ -330,12 +330,6 @@ fn readable_report(mean: &Average, file: &AverageFile) -> String {
             report.orthogonality_defect, report.determinant
         ));
     }
-    let warnings = file.diagnostics.warnings.len();
-    if warnings > 0 {
-        let plural = if warnings == 1 { "" } else { "s" };
-        out.push_str(&format!(
-            "\n{warnings} warning{plural} (on standard error)\n"
-        ));
-    }
+    out.push_str(&warnings_section(warnings));
     out
 }

@@ -22,7 +22,7 @@ use super::args::{ConventionArg, parse_positive};
 use super::convert::describe_pose_error;
 use super::csv_input::{display_name, read_text};
 use super::error::CliError;
-use super::output::{print, to_json, warn};
+use super::output::{print, to_json, warn, warnings_section};
 use super::registration_file::RigidTransform;
 use super::report::{Table, fixed, pose_values, rounded};
 
@@ -288,12 +288,7 @@ pub fn run(args: &CopArgs) -> Result<(), CliError> {
         print(&to_json(&json)?)
     } else {
         print(&readable(
-            args,
-            &name,
-            &samples,
-            &outcomes,
-            frame,
-            warnings.len(),
+            args, &name, &samples, &outcomes, frame, &warnings,
         ))
     }
 }
@@ -453,7 +448,7 @@ fn readable(
     samples: &[WrenchSample],
     outcomes: &[ContactOutcome],
     frame: PointFrame,
-    warnings: usize,
+    warnings: &[String],
 ) -> String {
     let n = outcomes.len();
     let located = outcomes.iter().filter(|o| o.result.is_ok()).count();
@@ -521,10 +516,7 @@ fn readable(
         "\n(force: mean pressing force of the samples kept; std: one standard deviation from \
          the per-sample noise model; end s with +: the log ends before lift-off)\n",
     );
-    if warnings > 0 {
-        let plural = if warnings == 1 { "" } else { "s" };
-        out.push_str(&format!("{warnings} warning{plural} (on standard error)\n"));
-    }
+    out.push_str(&warnings_section(warnings));
     out
 }
 

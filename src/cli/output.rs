@@ -58,6 +58,24 @@ pub fn warn(messages: &[String]) {
     }
 }
 
+/// The end of a readable report: every warning, as [`warn`] writes it to standard
+/// error (so that a report redirected to a file keeps them); nothing when there
+/// is none.
+pub fn warnings_section(messages: &[String]) -> String {
+    if messages.is_empty() {
+        return String::new();
+    }
+    let plural = if messages.len() == 1 { "" } else { "s" };
+    let mut out = format!(
+        "\n{} warning{plural} (also on standard error):\n",
+        messages.len()
+    );
+    for message in messages {
+        out.push_str(&format!("  - {message}\n"));
+    }
+    out
+}
+
 /// A usage error when `-o` names one of the input files (the same file after
 /// resolving links and relative paths; an output that does not exist yet is
 /// none), or when two inputs are both standard input. Each input comes with the

@@ -17,7 +17,7 @@ use framereg_acquire::tool_pose::{
 use super::args::ConventionArg;
 use super::csv_input::{PAIR_COLUMNS, display_name, read_text};
 use super::error::CliError;
-use super::output::{check_files, print, to_json, warn, write_atomically};
+use super::output::{check_files, print, to_json, warn, warnings_section, write_atomically};
 use super::report::{Table, fixed, pose_values};
 
 /// Up to this many pairs the readable report lists every pair.
@@ -216,7 +216,7 @@ pub fn run(args: &PairsArgs) -> Result<(), CliError> {
             &robot_name,
             &world_name,
             &args.output,
-            warnings.len(),
+            &warnings,
         ))
     }
 }
@@ -321,7 +321,7 @@ fn readable(
     robot: &str,
     world: &str,
     output: &Path,
-    warnings: usize,
+    warnings: &[String],
 ) -> String {
     let n = pairs.pairs.len();
     let by = match pairs.paired_by {
@@ -366,10 +366,7 @@ fn readable(
         out.push('\n');
     }
     out.push_str(&format!("pairs written to {}\n", output.display()));
-    if warnings > 0 {
-        let plural = if warnings == 1 { "" } else { "s" };
-        out.push_str(&format!("{warnings} warning{plural} (on standard error)\n"));
-    }
+    out.push_str(&warnings_section(warnings));
     out
 }
 

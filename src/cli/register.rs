@@ -10,7 +10,7 @@ use framereg::estimate::{Problem, registry};
 use super::args::parse_param;
 use super::csv_input::{PAIR_COLUMNS, PairsFile, read_pairs};
 use super::error::{CliError, Location};
-use super::output::{check_files, print, to_json, warn, write_atomically};
+use super::output::{check_files, print, to_json, warn, warnings_section, write_atomically};
 use super::registration_file::RegistrationFile;
 use super::report::{Table, fixed, transform_block};
 
@@ -29,13 +29,14 @@ comments and blank lines are ignored. Any other column is an error.
 
 Without --json a readable report goes to standard output: the method, the pair \
 count, the 4x4 matrix H(N<-R), the pose as xyzrpy (x, y, z mm; roll, pitch, yaw \
-degrees), the RMS and largest residual, and the per-pair residuals for up to 20 \
-pairs. With --json one JSON object goes to standard output instead (or to FILE \
+degrees), the RMS and largest residual, the per-pair residuals for up to 20 \
+pairs, and every warning. With --json one JSON object goes to standard output instead (or to FILE \
 with -o). Without --json, -o FILE still writes the JSON object, and the report \
 goes to standard output. The file is written atomically: it is complete or not \
 there at all. Warnings (nearly collinear points, a pair whose distances disagree \
 between the frames, a mirror-image fit, ...) go to standard error as \
-`warning: ...` lines and into the JSON's diagnostics.warnings.
+`warning: ...` lines, into the JSON's diagnostics.warnings, and at the end of \
+the readable report.
 
 Pairs are numbered from 0 in file order (as in the JSON arrays); messages give \
 the line number too, e.g. \"pair 4 (line 7)\".";
@@ -141,7 +142,7 @@ pub fn run(args: &RegisterArgs) -> Result<(), CliError> {
             print(&json)?;
         }
     } else {
-        let mut report = readable_report(&registration, &input);
+        let mut report = readable_report(&registration, &input, &warnings);
         if let Some(path) = &args.output {
             report.push_str(&format!("\nJSON written to {}\n", path.display()));
         }
@@ -312,8 +313,9 @@ fn describe_lines(input: &PairsFile) -> String {
     }
 }
 
-/// The readable report.
-fn readable_report(registration: &Registration, input: &PairsFile) -> String {
+/// The readable report, ending with every warning (the messages of
+/// [`describe_warning`], as standard error gets them).
+fn readable_report(registration: &Registration, input: &PairsFile, warnings: &[String]) -> String {
     let mut out = String::new();
     let n = registration.residuals.len();
     let weighted = if input.weights.is_some() {
@@ -376,12 +378,6 @@ fn readable_report(registration: &Registration, input: &PairsFile) -> String {
             "({n} pairs: residuals are listed in the JSON output, not here)\n"
         ));
     }
-    let warnings = registration.diagnostics.warnings.len();
-    if warnings > 0 {
-        let plural = if warnings == 1 { "" } else { "s" };
-        out.push_str(&format!(
-            "\n{warnings} warning{plural} (on standard error)\n"
-        ));
-    }
+    out.push_str(&warnings_section(warnings));
     out
 }
