@@ -26,8 +26,11 @@ The registration is the JSON that `framereg register -o FILE` (or --json) wrote;
 only its target_from_source {rotation, translation} is required, and its scale is \
 used when present (position s*R*p + t). The pose is read and printed in the same \
 convention (default xyzrpy: x, y, z, roll, pitch, yaw in degrees). The output \
-numbers are printed in the shortest form that reads back to the same value, so \
-converting and converting back with --inverse gives the original pose.
+numbers are printed in the shortest form that reads back to the same value \
+(never with an exponent, which pendants may not read; --decimals N rounds them), \
+so the printing loses nothing: converting and converting back with --inverse \
+gives the original pose to within the rounding of the arithmetic (about 1e-14 \
+of its size, e.g. 100.00000000000001).
 
 Instead of --registration, --model MODEL.json maps the pose through a fusion \
 model: the local registrations `framereg local -o MODEL.json` writes (or any \

@@ -71,7 +71,20 @@ impl fmt::Display for Degeneracy {
 }
 
 /// Everything that can go wrong when estimating a registration.
-#[derive(Debug, Clone, thiserror::Error)]
+///
+/// Serialised with the variant's name in `"error"` (kebab-case) beside its
+/// fields, so that a service or a batch log can carry the error whole:
+///
+/// ```
+/// use framereg_core::RegistrationError;
+/// let error = RegistrationError::TooFewPairs { required: 3, got: 2 };
+/// let json = serde_json::to_string(&error).unwrap();
+/// assert_eq!(json, r#"{"error":"too-few-pairs","required":3,"got":2}"#);
+/// let back: RegistrationError = serde_json::from_str(&json).unwrap();
+/// assert_eq!(back.to_string(), error.to_string());
+/// ```
+#[derive(Debug, Clone, thiserror::Error, Serialize, Deserialize)]
+#[serde(tag = "error", rename_all = "kebab-case")]
 #[non_exhaustive]
 pub enum RegistrationError {
     /// Fewer pairs than the method needs.
@@ -201,5 +214,45 @@ impl RegistrationError {
             name: name.into(),
             reason: reason.into(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every field survives a JSON round trip, including the triple of a
+    /// degenerate 3-point fit; the message is the same after it.
+    #[test]
+    fn errors_round_trip_through_json() {
+        let errors = [
+            RegistrationError::Degenerate {
+                frame: Frame::Target,
+                kind: Degeneracy::Collinear,
+                ratio: 1.25e-9,
+                triple: Some([0, 4, 7]),
+            },
+            RegistrationError::NonFinite {
+                index: 3,
+                field: Field::Weight,
+            },
+            RegistrationError::invalid_parameter("threshold", "must be > 0, got -1"),
+        ];
+        for error in errors {
+            let json = serde_json::to_string(&error).unwrap();
+            let back: RegistrationError = serde_json::from_str(&json).unwrap();
+            assert_eq!(back.to_string(), error.to_string(), "{json}");
+            assert_eq!(format!("{back:?}"), format!("{error:?}"), "{json}");
+        }
+        let json = serde_json::to_value(RegistrationError::Degenerate {
+            frame: Frame::Source,
+            kind: Degeneracy::Coincident,
+            ratio: 0.0,
+            triple: None,
+        })
+        .unwrap();
+        assert_eq!(json["error"], "degenerate");
+        assert_eq!(json["frame"], "source");
+        assert!(json["triple"].is_null());
     }
 }

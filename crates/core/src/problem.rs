@@ -12,8 +12,11 @@ pub const DEFAULT_SEED: u64 = 0x5EED_F00D;
 /// initial guess for iterative methods, and a seed for randomised ones.
 ///
 /// `Problem` only borrows, so building one costs nothing; [`Problem::validate`]
-/// checks the data once and every estimator calls it before fitting.
-#[derive(Debug, Clone, Copy)]
+/// checks the data once and every estimator calls it before fitting. It
+/// serialises (to log or replay what an estimator was asked) but does not
+/// deserialise, as it owns nothing: deserialise the pairs and weights and build a
+/// `Problem` on them.
+#[derive(Debug, Clone, Copy, serde::Serialize)]
 pub struct Problem<'a> {
     pairs: &'a [PointPair],
     weights: Option<&'a [f64]>,

@@ -70,7 +70,10 @@ pub fn parse_values(text: &str) -> Result<Vec<f64>, PoseError> {
 /// Writes numbers as `"v1, v2, …"`, each with Rust's shortest round-trip
 /// formatting (`{}`), so that [`parse_values`] reads back the same `f64`s bit
 /// for bit (`-0` stays `-0`). Whole numbers print without a decimal point
-/// (`180`), and no exponent is ever used.
+/// (`180`), and no exponent is ever used — a teach pendant or a spreadsheet
+/// may not read one — so a value within rounding of zero prints as its long
+/// decimal (`0.00000000000000042`); round for display instead (the CLI's
+/// `--decimals`).
 ///
 /// ```
 /// use framereg_core::pose::{format_values, parse_values};

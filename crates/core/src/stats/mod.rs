@@ -86,7 +86,9 @@ pub use ks::{Alternative, KS_MAX_AUTO_N, KsMode, KsResult, ks_2samp};
 pub use smirnov::smirnov_sf;
 
 /// Why a statistic could not be computed. Messages are lowercase and carry
-/// the numbers involved.
+/// the numbers involved. It serialises like
+/// [`RegistrationError`](crate::RegistrationError) (the variant in `"error"`),
+/// but does not deserialise: its sample names are `&'static str`.
 ///
 /// # Example
 ///
@@ -97,7 +99,8 @@ pub use smirnov::smirnov_sf;
 /// assert!(matches!(err, StatsError::NonFinite { sample: "b", index: 1, .. }));
 /// assert_eq!(err.to_string(), "non-finite value NaN in sample b at index 1");
 /// ```
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error, serde::Serialize)]
+#[serde(tag = "error", rename_all = "kebab-case")]
 #[non_exhaustive]
 pub enum StatsError {
     /// A sample has no values.
