@@ -494,6 +494,15 @@ fn a_collinear_first_triple_names_its_pairs_and_the_way_out() {
         "triple=best",
     ]);
     assert_success(&output);
+    // The readable report shows the triangle the paper's frame was built on.
+    assert_mentions(
+        &stdout(&output),
+        &[
+            "triangle p1, p2, p3 = pair 0 (line 2), pair 3 (line 5), pair 4 (line 6)",
+            "smallest angle",
+            "from the line p1p2",
+        ],
+    );
 }
 
 fn weighted(weights: [&str; 4]) -> String {

@@ -341,6 +341,25 @@ fn readable_report(registration: &Registration, input: &PairsFile, warnings: &[S
         ),
         (None, _) => String::new(),
     };
+    if let Some(triangle) = &registration.diagnostics.triangle {
+        // The paper's frame O is built on this triangle (source frame): its shape
+        // is what the 3-point method's accuracy depends on.
+        let [a, b, c] = triangle.indices;
+        let [p1p2, p1p3, p2p3] = triangle.side_lengths;
+        out.push_str(&format!(
+            "\ntriangle p1, p2, p3 = {}, {}, {} (source frame):\n  sides |p1p2| {} mm, \
+             |p1p3| {} mm, |p2p3| {} mm; smallest angle {} deg; p3 {} mm from the line \
+             p1p2\n",
+            input.describe_pair(a),
+            input.describe_pair(b),
+            input.describe_pair(c),
+            fixed(p1p2, 3),
+            fixed(p1p3, 3),
+            fixed(p2p3, 3),
+            fixed(triangle.smallest_angle_deg, 3),
+            fixed(triangle.p3_distance_from_line, 3),
+        ));
+    }
     out.push_str(&format!(
         "\nRMS residual:     {} mm{over}\nlargest residual: {} mm\n",
         fixed(registration.rms(), 6),
