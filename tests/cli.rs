@@ -710,6 +710,22 @@ fn inconsistent_pair_is_named_with_its_line() {
         "{warnings}"
     );
     assert!(warnings.contains("(line "), "{warnings}");
+    // Pair 2 is on line 5 (a comment and the header come first).
+    assert!(
+        warnings.contains("pair 2 (line 5) is likely mis-measured"),
+        "{warnings}"
+    );
+
+    // Metres against millimetres: the spread warning, and no talk of a
+    // mis-measured pair beside it.
+    let metres: Vec<PointPair> = exact_pairs()
+        .into_iter()
+        .map(|pair| PointPair::new(pair.source, Point3::from(pair.target.coords / 1000.0)))
+        .collect();
+    let input = scratch.write("metres.csv", &csv(&metres));
+    let warnings = stderr(&framereg(&["register", p(&input)]));
+    assert!(warnings.contains("metres"), "{warnings}");
+    assert_eq!(warnings.lines().count(), 1, "{warnings}");
 }
 
 #[test]

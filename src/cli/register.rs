@@ -187,9 +187,18 @@ fn describe_warning(warning: &Warning, input: &PairsFile) -> String {
                 Some(j) => input.describe_pair(j),
                 None => "the centroid".to_string(),
             };
+            let blame = match worst.likely_culprit {
+                Some(culprit) => format!(
+                    "{} is likely mis-measured (its distances to the other pairs disagree by \
+                     a median of {} mm)",
+                    input.describe_pair(culprit),
+                    fixed(worst.culprit_median_difference, 6)
+                ),
+                None => "one of them may be mis-measured".to_string(),
+            };
             format!(
                 "distances disagree between the frames: {} to {other} is {} in the source and \
-                 {} in the target ({:.2}% of the spread); one of them may be mis-measured",
+                 {} in the target ({:.2}% of the spread); {blame}",
                 input.describe_pair(worst.first),
                 fixed(worst.source_distance, 6),
                 fixed(worst.target_distance, 6),

@@ -36,6 +36,16 @@ pub struct DistanceDisagreement {
     pub difference: f64,
     /// `difference` over the source set's RMS spread (unit-free).
     pub relative: f64,
+    /// The pair most likely at fault, when one stands out: a single mis-measured
+    /// point disagrees in its distances to *most* other points, while each other
+    /// point disagrees only in its distance to that one. So each pair's median
+    /// disagreement over the distances it was compared in is taken, and the
+    /// largest is named when it is at least twice the next and at least four
+    /// pairs count (`None` otherwise, e.g. when every distance disagrees because
+    /// the frames are in different units).
+    pub likely_culprit: Option<usize>,
+    /// That pair's median disagreement, the caller's unit (0 without a culprit).
+    pub culprit_median_difference: f64,
 }
 
 /// Outcome of the rigid-consistency check.
@@ -85,9 +95,15 @@ impl RigidConsistency {
             1.0
         };
         let mut worst: Option<DistanceDisagreement> = None;
+        // Every pair's disagreements, for its median (see `likely_culprit`).
+        let mut per_pair: Vec<Vec<f64>> = vec![Vec::new(); pairs.len()];
         let mut consider = |first: usize, second: Option<usize>, source: f64, target: f64| {
             let target = target / divisor;
             let difference = (source - target).abs();
+            per_pair[first].push(difference);
+            if let Some(second) = second {
+                per_pair[second].push(difference);
+            }
             if worst.is_none_or(|w| difference > w.difference) {
                 worst = Some(DistanceDisagreement {
                     first,
@@ -96,6 +112,8 @@ impl RigidConsistency {
                     target_distance: target,
                     difference,
                     relative: 0.0,
+                    likely_culprit: None,
+                    culprit_median_difference: 0.0,
                 });
             }
         };
@@ -136,6 +154,12 @@ impl RigidConsistency {
                 }
             }
         }
+        if let Some(worst) = worst.as_mut() {
+            if let Some((culprit, median)) = likely_culprit(&mut per_pair) {
+                worst.likely_culprit = Some(culprit);
+                worst.culprit_median_difference = median;
+            }
+        }
         Self {
             spread_ratio,
             worst,
@@ -156,9 +180,37 @@ impl RigidConsistency {
         self
     }
 
+    /// Whether one pair stands out as the likely mis-measured one
+    /// ([`DistanceDisagreement::likely_culprit`]).
+    pub fn has_culprit(&self) -> bool {
+        self.worst.is_some_and(|w| w.likely_culprit.is_some())
+    }
+
     /// Whether the spreads of the two frames differ by more than
     /// [`SPREAD_MISMATCH_TOLERANCE`].
     pub fn spreads_mismatch(&self) -> bool {
         (self.spread_ratio - 1.0).abs() > SPREAD_MISMATCH_TOLERANCE
     }
+}
+
+/// The pair whose median disagreement stands out (at least twice the next
+/// largest, and positive), with that median; `None` with fewer than four pairs
+/// compared, where a median of two or fewer distances cannot tell the bad point
+/// from its neighbours.
+fn likely_culprit(per_pair: &mut [Vec<f64>]) -> Option<(usize, f64)> {
+    let mut medians: Vec<(usize, f64)> = per_pair
+        .iter_mut()
+        .enumerate()
+        .filter(|(_, differences)| !differences.is_empty())
+        .map(|(index, differences)| {
+            differences.sort_by(f64::total_cmp);
+            (index, differences[differences.len() / 2])
+        })
+        .collect();
+    if medians.len() < 4 {
+        return None;
+    }
+    medians.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let (culprit, median) = medians[0];
+    (median > 0.0 && median >= 2.0 * medians[1].1).then_some((culprit, median))
 }

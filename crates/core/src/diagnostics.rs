@@ -74,13 +74,21 @@ impl fmt::Display for Warning {
                 write!(
                     f,
                     "distances disagree between the frames: pair {} to {other} is {} in the \
-                     source and {} in the target ({:.2}% of the spread); that pair may be \
-                     mis-measured",
+                     source and {} in the target ({:.2}% of the spread); ",
                     worst.first,
                     worst.source_distance,
                     worst.target_distance,
                     100.0 * worst.relative
-                )
+                )?;
+                match worst.likely_culprit {
+                    Some(culprit) => write!(
+                        f,
+                        "pair {culprit} is likely mis-measured (its distances to the other \
+                         pairs disagree by a median of {})",
+                        worst.culprit_median_difference
+                    ),
+                    None => f.write_str("one of them may be mis-measured"),
+                }
             }
             Warning::SpreadMismatch { ratio } => {
                 write!(
@@ -202,9 +210,15 @@ impl Diagnostics {
                 ratio: spread_ratio,
             });
         }
+        // With the spreads apart and no single pair to blame (every distance off by
+        // the same factor: a unit mismatch), the spread warning says it all.
+        let explained_by_spread = warnings
+            .iter()
+            .any(|w| matches!(w, Warning::SpreadMismatch { .. }))
+            && !consistency.has_culprit();
         if let Some(worst) = consistency
             .worst
-            .filter(|w| w.relative > INCONSISTENCY_WARNING)
+            .filter(|w| w.relative > INCONSISTENCY_WARNING && !explained_by_spread)
         {
             warnings.push(Warning::RigidInconsistency(worst));
         }

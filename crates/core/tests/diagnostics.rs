@@ -219,6 +219,26 @@ fn a_mismeasured_pair_is_named() {
         .find(|w| matches!(w, Warning::RigidInconsistency(_)))
         .expect("an inconsistency warning");
     assert!(warning.to_string().contains("pair 3"), "{warning}");
+    // Every distance from pair 3 disagrees, each other pair's only in one: pair 3
+    // is named as the culprit, whichever end of the worst distance it is.
+    assert_eq!(worst.likely_culprit, Some(3), "{worst:?}");
+    assert!(worst.culprit_median_difference > 5.0, "{worst:?}");
+    assert!(
+        warning
+            .to_string()
+            .contains("pair 3 is likely mis-measured"),
+        "{warning}"
+    );
+    // With two pairs off no single one stands out (or it is one of them), and
+    // with three pairs a median cannot tell the bad point from its neighbours.
+    pairs[1].target += Vector3::new(0.0, 25.0, 0.0);
+    let two = prefit(&pairs).unwrap().consistency.worst.unwrap();
+    assert!(
+        matches!(two.likely_culprit, None | Some(1) | Some(3)),
+        "{two:?}"
+    );
+    let three = prefit(&pairs[..3]).unwrap().consistency.worst.unwrap();
+    assert_eq!(three.likely_culprit, None, "{three:?}");
 }
 
 #[test]
@@ -239,6 +259,7 @@ fn many_pairs_use_the_linear_check_and_still_find_the_bad_one() {
     assert!(!diagnostics.consistency.all_pairs);
     let worst = diagnostics.consistency.worst.unwrap();
     assert_eq!(worst.first, 123, "{worst:?}");
+    assert_eq!(worst.likely_culprit, Some(123), "{worst:?}");
 }
 
 #[test]
@@ -254,6 +275,10 @@ fn metres_against_millimetres_is_flagged() {
         .find(|w| matches!(w, Warning::SpreadMismatch { .. }))
         .expect("a spread warning");
     assert!(warning.to_string().contains("metres"), "{warning}");
+    // Every distance is off by the same factor: no pair to blame, and no
+    // inconsistency warning beside the spread's.
+    assert!(!diagnostics.consistency.has_culprit());
+    assert_eq!(diagnostics.warnings.len(), 1, "{:?}", diagnostics.warnings);
     // A similarity method expects unequal spreads and compares scaled distances.
     let problem = Problem::new(&pairs);
     let moments = PairMoments::accumulate(&pairs, None);
