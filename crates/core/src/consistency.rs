@@ -154,11 +154,11 @@ impl RigidConsistency {
                 }
             }
         }
-        if let Some(worst) = worst.as_mut() {
-            if let Some((culprit, median)) = likely_culprit(&mut per_pair) {
-                worst.likely_culprit = Some(culprit);
-                worst.culprit_median_difference = median;
-            }
+        if let Some(worst) = worst.as_mut()
+            && let Some((culprit, median)) = likely_culprit(&mut per_pair)
+        {
+            worst.likely_culprit = Some(culprit);
+            worst.culprit_median_difference = median;
         }
         Self {
             spread_ratio,
