@@ -299,6 +299,16 @@ fn explain(error: &RegistrationError, input: &PairsFile, method: &str, min: usiz
                 ),
             }
         }
+        RegistrationError::OutOfRange { frame, extent } => CliError::input(
+            Location::file(file),
+            format!(
+                "cannot register: the {frame} points (columns {}, {}) spread over {extent:e}, \
+                 outside the range framereg computes in (about 1e-150 to 1e150: their squares \
+                 underflow or overflow); express them in another unit",
+                frame_columns(*frame),
+                describe_lines(input)
+            ),
+        ),
         RegistrationError::UnknownMethod { .. } | RegistrationError::InvalidParameter { .. } => {
             CliError::usage(error.to_string())
         }

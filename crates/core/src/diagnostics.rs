@@ -155,7 +155,10 @@ impl Diagnostics {
     ///
     /// # Errors
     /// [`RegistrationError::Degenerate`] when either point set is coincident or
-    /// collinear (the source is checked first).
+    /// collinear (the source is checked first); [`RegistrationError::OutOfRange`]
+    /// when the points differ but their scatter underflowed to zero or overflowed
+    /// (spreads beyond about 1e-150 to 1e150), which would otherwise read as
+    /// coincident.
     ///
     /// ```
     /// use framereg_core::{Diagnostics, PairMoments, PointPair, Problem, ScaleModel};
@@ -185,6 +188,9 @@ impl Diagnostics {
             &moments.target_scatter(),
             moments.weight_sum,
         );
+        for (frame, geometry) in [(Frame::Source, &source), (Frame::Target, &target)] {
+            out_of_range(problem, frame, geometry)?;
+        }
         source.require_fit(Frame::Source)?;
         target.require_fit(Frame::Target)?;
         let spread_ratio = target.rms_spread / source.rms_spread;
@@ -268,4 +274,36 @@ impl Diagnostics {
         self.extra.insert(name.into(), value);
         self
     }
+}
+
+/// [`RegistrationError::OutOfRange`] when the scatter of `frame` is zero or not
+/// finite although its points differ: the squares under- or overflowed. Only
+/// looked at in that case, so it costs nothing on ordinary data.
+fn out_of_range(
+    problem: &Problem<'_>,
+    frame: Frame,
+    geometry: &PointSetGeometry,
+) -> Result<(), RegistrationError> {
+    if geometry.rms_spread > 0.0 && geometry.rms_spread.is_finite() {
+        return Ok(());
+    }
+    let pairs = problem.pairs();
+    let counted: Vec<usize> = (0..pairs.len())
+        .filter(|&i| problem.weight(i) > 0.0)
+        .collect();
+    let point = |i: usize| match frame {
+        Frame::Source => pairs[i].source,
+        Frame::Target => pairs[i].target,
+    };
+    let Some(&first) = counted.first() else {
+        return Ok(());
+    };
+    let extent = counted
+        .iter()
+        .map(|&i| (point(i) - point(first)).amax())
+        .fold(0.0, f64::max);
+    if extent > 0.0 {
+        return Err(RegistrationError::OutOfRange { frame, extent });
+    }
+    Ok(())
 }

@@ -159,6 +159,20 @@ pub enum RegistrationError {
         triple: Option<[usize; 3]>,
     },
 
+    /// The points are spread, but so little or so much that the squares of their
+    /// spread are not representable (below about 1e-154 or above 1e154 in the
+    /// caller's unit), so that no geometry can be computed: rescale them.
+    #[error(
+        "{frame} points spread over {extent:e}, outside the range framereg computes in (about \
+         1e-150 to 1e150: their squares underflow or overflow); express them in another unit"
+    )]
+    OutOfRange {
+        /// The frame.
+        frame: Frame,
+        /// The largest coordinate difference from the first pair that counts.
+        extent: f64,
+    },
+
     /// A consensus method found no model with enough support.
     #[error("no consensus: the best hypothesis had {best_inliers} inliers, {required} required")]
     NoConsensus {

@@ -323,3 +323,33 @@ fn diagnostics_serialize() {
     let back: Diagnostics = serde_json::from_str(&json).unwrap();
     assert_eq!(back, diagnostics);
 }
+
+/// Spreads whose squares under- or overflow are not called coincident: a typed
+/// error names the frame and the extent. Points that really coincide still are.
+#[test]
+fn spreads_beyond_the_computable_range_are_out_of_range_not_coincident() {
+    for scale in [1e-200, 1e160] {
+        let points: Vec<[f64; 3]> = spread_points()
+            .iter()
+            .map(|p| p.map(|x| x / 300.0 * scale))
+            .collect();
+        let error = prefit(&pairs_for(&points)).unwrap_err();
+        assert!(
+            matches!(error, RegistrationError::OutOfRange { frame: Frame::Source, extent }
+                if extent > 0.5 * scale && extent < 2.0 * scale),
+            "{scale:e}: {error:?}"
+        );
+    }
+    let same = vec![[1e-200, 2e-200, 0.0]; 4];
+    let error = prefit(&pairs_for(&same)).unwrap_err();
+    assert!(
+        matches!(
+            error,
+            RegistrationError::Degenerate {
+                kind: Degeneracy::Coincident,
+                ..
+            }
+        ),
+        "{error:?}"
+    );
+}
