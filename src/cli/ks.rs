@@ -6,11 +6,11 @@ use std::path::PathBuf;
 use clap::{Args, ValueEnum};
 use serde::Serialize;
 
-use framereg::stats::{Alternative, KsMode, ks_2samp};
+use framereg::stats::{Alternative, KsMode, KsResult, ks_2samp};
 
 use super::csv_input::{ColumnData, is_stdin, read_column};
 use super::error::CliError;
-use super::output::{print, to_json};
+use super::output::{print, to_json, warn};
 use super::report::Table;
 
 /// The significance level the readable report judges the p-value against.
@@ -30,8 +30,14 @@ a finite number.
 --alternative: two-sided (the CDFs differ), less (the CDF of A is below that of B \
 somewhere: A tends to be larger), greater (A tends to be smaller). --mode: exact \
 (the exact null distribution), asymp (the asymptotic one), auto (exact unless a \
-sample has more than 10000 values). The readable report also says whether the \
-samples differ at alpha = 0.05.";
+sample has more than 10000 values). Where the exact p-value is attempted but \
+impossible (sizes whose lcm reaches 2^31 - 1, a one-sided path count that \
+overflows, a probability that rounds outside [0, 1]), the asymptotic p-value is \
+used, \"mode\" says \"asymp\", and a `warning: ...` line on standard error says why \
+(SciPy's RuntimeWarning). The statistic is SciPy's, bit for bit: the \
+floating-point difference of the two empirical CDFs in asymp mode, the exact \
+lattice value h/lcm(n_a, n_b) where the exact p-value is attempted. The readable \
+report also says whether the samples differ at alpha = 0.05.";
 
 const AFTER_HELP: &str = "\
 Examples:
@@ -143,6 +149,8 @@ pub fn run(args: &KsArgs) -> Result<(), CliError> {
         args.mode.into(),
     )
     .map_err(|e| CliError::Failed(format!("KS test on {} and {}: {e}", a.file, b.file)))?;
+    let warnings = fallback_warning(&result).into_iter().collect::<Vec<_>>();
+    warn(&warnings);
     if args.json {
         let json = KsJson {
             statistic: result.statistic,
@@ -166,9 +174,16 @@ pub fn run(args: &KsArgs) -> Result<(), CliError> {
         table.row(sample_row(label, data));
     }
     out.push_str(&table.render("  "));
+    // `+ 0.0` shows SciPy's -0.0 (an absent one-sided difference) as 0.
     out.push_str(&format!(
-        "\n  statistic: {}\n  p-value:   {}\n\n",
-        result.statistic, result.pvalue
+        "\n  statistic: {}\n  p-value:   {}{}\n\n",
+        result.statistic + 0.0,
+        result.pvalue,
+        if warnings.is_empty() {
+            ""
+        } else {
+            " (asymptotic: the exact p-value was not possible, see the warning)"
+        }
     ));
     let verdict = if result.pvalue < ALPHA {
         "the samples differ significantly"
@@ -177,6 +192,18 @@ pub fn run(args: &KsArgs) -> Result<(), CliError> {
     };
     out.push_str(&format!("at alpha = {ALPHA}: {verdict}\n"));
     print(&out)
+}
+
+/// The warning for an exact p-value that was attempted but impossible
+/// (where SciPy's `ks_2samp` emits a `RuntimeWarning`), if any.
+fn fallback_warning(result: &KsResult) -> Option<String> {
+    result.exact_fallback.as_ref().map(|reason| {
+        format!(
+            "KS test: the exact p-value is not possible for samples of {} and {} values \
+             ({reason}); the asymptotic p-value was used (mode \"asymp\")",
+            result.n_a, result.n_b
+        )
+    })
 }
 
 fn sample_row(label: &str, data: &ColumnData) -> Vec<String> {

@@ -15,22 +15,27 @@
 //! What agreed, and to how many digits (measured while writing these
 //! tests, on these cases and on a few thousand random ones):
 //!
-//! - `ks_2samp` statistic: identical in exact mode (SciPy 1.17 returns
-//!   `h/lcm`); in asymptotic mode within a few ulps (SciPy subtracts
-//!   `i/n_a − j/n_b` in floating point, we round the exact rational once).
+//! - `ks_2samp` statistic, `statistic_location` and `statistic_sign`: bit
+//!   for bit in every mode and alternative (`-0.0` included), on these
+//!   cases and on 9639 random ones (ties, sizes 1–1000 whose steps 1/3,
+//!   1/7, 1/10, … are not representable, samples up to 50 000): SciPy's
+//!   float `fl(i/n_a) − fl(j/n_b)` in asymptotic mode, `fl(h/lcm)` where
+//!   the exact p-value is attempted, its float `argmin`/`argmax` over
+//!   sorted `a` ++ sorted `b` for the location and sign.
 //! - `ks_2samp` mode actually used (exact, or asymptotic after a failed
-//!   exact attempt): identical in every case tried, including the one-sided
-//!   overflow boundary near `n_a + n_b ≈ 1030` and the two-sided equal-size
-//!   case whose exact sum rounds above 1 (3000 vs 3000 below).
+//!   exact attempt) and `exact_fallback` (set exactly where SciPy warns):
+//!   identical in every case tried, including the one-sided overflow
+//!   boundary near `n_a + n_b ≈ 1030` and the two-sided equal-size case
+//!   whose exact sum rounds above 1 (3000 vs 3000 below).
 //! - exact two-sided p-values (equal and unequal sizes): bit for bit.
 //! - exact one-sided p-values, equal sizes: bit for bit or 1 ulp.
 //! - exact one-sided p-values, unequal sizes: 11–15 significant digits.
 //!   Checked against exact rational arithmetic, ours are within 1e-15 and
 //!   SciPy's are off by up to ~1e-11 (its `special.binom` for `k ≥ 20`
 //!   goes through `lgamma`), so the tolerance here is 1e-10.
-//! - asymptotic p-values (two-sided `kstwo.sf`, one-sided Hodges): 13–16
-//!   digits; the residue comes from the statistic's last bits (amplified
-//!   by `4N·D²` in the exponent).
+//! - asymptotic p-values: one-sided (Hodges) 15–16 digits (worst 2.3e-16
+//!   relative); two-sided (`kstwo.sf`) 12–16 digits (worst 4.3e-13, from
+//!   `kstwo.sf` itself, below).
 //! - `kstwo.sf`: 15–16 digits where the survival function is computed
 //!   directly (Ruben–Gambino, Smirnov sums, Pelz–Good), and 1e-16 absolute
 //!   where it is `1 − CDF` (Durbin, Pomeranz); over a random sweep the
@@ -44,13 +49,11 @@
 //!
 //! Deviations from SciPy, by design: non-finite input is an error (SciPy
 //! propagates NaN / accepts ±∞); `ks_2samp` two-sided asymptotic with
-//! `n_a = n_b = 1` uses `N = 1` where SciPy's `round(0.5) = 0` yields NaN;
-//! where the extreme ECDF difference occurs at several points, the
-//! reported location is the smallest (SciPy: first in its concatenation).
+//! `n_a = n_b = 1` uses `N = 1` where SciPy's `round(0.5) = 0` yields NaN.
 
 use framereg_core::stats::{
-    Alternative, KsMode, Summary, ks_2samp, kstwo_sf, median, pearson, percentile, ranks,
-    smirnov_sf, spearman,
+    Alternative, KS_MAX_AUTO_N, KsMode, Summary, ks_2samp, kstwo_sf, median, pearson, percentile,
+    ranks, smirnov_sf, spearman,
 };
 
 /// Relative tolerances by method (see the header).
@@ -95,6 +98,14 @@ struct Case {
     pvalue: f64,
     used: KsMode,
     tol: f64,
+}
+
+/// `got` and `want` have the same bits (so `-0.0` is not `0.0`).
+fn assert_bits(what: &str, got: f64, want: f64) {
+    assert!(
+        got.to_bits() == want.to_bits(),
+        "{what}: got {got:?}, SciPy {want:?} (not bit for bit)"
+    );
 }
 
 fn assert_close(what: &str, got: f64, want: f64, rel_tol: f64) {
@@ -877,14 +888,19 @@ fn ks_2samp_matches_scipy_on_generated_samples() {
         assert_eq!(r.mode, c.used, "{}: mode", c.name);
         assert_eq!((r.n_a, r.n_b), (a.len(), b.len()));
         assert_eq!(r.alternative, c.alternative);
-        // SciPy writes -0.0 for an absent one-sided difference.
-        assert_close(
-            &format!("{}: statistic", c.name),
-            r.statistic,
-            c.statistic.abs(),
-            1e-13,
-        );
+        // Bit for bit, -0.0 included (SciPy's `clip(-min cddiffs, 0, 1)`).
+        assert_bits(&format!("{}: statistic", c.name), r.statistic, c.statistic);
         assert_close(&format!("{}: pvalue", c.name), r.pvalue, c.pvalue, c.tol);
+        // SciPy warns exactly when an attempted exact p-value fell back.
+        let attempted = c.mode == KsMode::Exact
+            || (c.mode == KsMode::Auto && a.len().max(b.len()) <= KS_MAX_AUTO_N);
+        assert_eq!(
+            r.exact_fallback.is_some(),
+            attempted && c.used == KsMode::Asymp,
+            "{}: {:?}",
+            c.name,
+            r.exact_fallback
+        );
     }
 }
 
@@ -1315,12 +1331,7 @@ fn ks_2samp_matches_scipy_on_tiny_samples() {
         let r = ks_2samp(t.a, t.b, t.alternative, t.mode).unwrap();
         let what = format!("{:?} vs {:?}, {} {}", t.a, t.b, t.alternative, t.mode);
         assert_eq!(r.mode, t.mode, "{what}");
-        assert_close(
-            &format!("{what}: statistic"),
-            r.statistic,
-            t.statistic.abs(),
-            1e-15,
-        );
+        assert_bits(&format!("{what}: statistic"), r.statistic, t.statistic);
         assert_close(&format!("{what}: pvalue"), r.pvalue, t.pvalue, 1e-14);
     }
     // SciPy: NaN (N = round(0.5) = 0); here N = 1, so P(D₁ ≥ 1) = 0.
@@ -1447,6 +1458,790 @@ fn ks_2samp_matches_scipy_on_real_data() {
     assert_eq!(r.statistic_sign, -1);
     // Attained at a single point, so SciPy and we agree on where.
     assert_eq!(r.statistic_location, 0.012241278823080043);
+}
+
+/// One `scipy.stats.ks_2samp(a, b, alternative, method)` call and all it
+/// returns: `(alternative, method, statistic, pvalue, statistic_location,
+/// statistic_sign, method used)`, the last `Asymp` where SciPy's `auto`
+/// chose it or it warned that the exact calculation was impossible.
+type Call = (Alternative, KsMode, f64, f64, f64, i8, KsMode);
+
+/// A name, the samples `a` and `b`, and the calls made on them.
+type Calls<S> = (&'static str, S, S, &'static [Call]);
+
+/// The p-value tolerance for a call (see the header).
+fn pvalue_tol(used: KsMode, alternative: Alternative, equal_sizes: bool) -> f64 {
+    match (used, alternative) {
+        (KsMode::Asymp, _) => ASYMP,
+        (_, Alternative::TwoSided) => EXACT_TWO_SIDED,
+        _ if equal_sizes => EXACT_ONE_SIDED,
+        _ => EXACT_PATHS,
+    }
+}
+
+/// Runs `call` on `a`, `b` and checks the statistic, its location and sign
+/// bit for bit, the mode used exactly, and the p-value to its tolerance.
+fn check_call(what: &str, a: &[f64], b: &[f64], call: Call) -> framereg_core::stats::KsResult {
+    let (alternative, mode, statistic, pvalue, location, sign, used) = call;
+    let what = format!("{what} ({} vs {}), {alternative} {mode}", a.len(), b.len());
+    let r = ks_2samp(a, b, alternative, mode).unwrap();
+    assert_eq!(r.mode, used, "{what}: mode used");
+    assert_bits(&format!("{what}: statistic"), r.statistic, statistic);
+    assert_bits(&format!("{what}: location"), r.statistic_location, location);
+    assert_eq!(r.statistic_sign, sign, "{what}: sign");
+    let tol = pvalue_tol(used, alternative, a.len() == b.len());
+    assert_close(&format!("{what}: pvalue"), r.pvalue, pvalue, tol);
+    r
+}
+
+/// The statistic is SciPy's floating-point `cddiffs` extreme in asymptotic
+/// mode (`0.35000000000000003`, `0.44999999999999996`: `fl(i/n_a) −
+/// fl(j/n_b)`, scipy/stats/_stats_py.py `ks_2samp`) and `fl(h/lcm)` where
+/// the exact p-value is computed (`_attempt_exact_2kssamp`); location and
+/// sign follow SciPy's float `argmin` / `argmax` over sorted `a` ++ sorted
+/// `b`. Sizes give steps of 1/3, 1/7, 1/10, 1/11, 1/13, 1/20, 1/30; values
+/// on a 0.1 or integer grid, so with ties.
+///
+/// Every row: `scipy.stats.ks_2samp(X_A, X_B, alternative, method)` with
+/// SciPy 1.17.1, the fields printed with `repr`.
+#[test]
+fn ks_2samp_statistic_is_scipys_float_bit_for_bit_on_small_samples() {
+    use Alternative::{Greater, Less, TwoSided};
+    use KsMode::{Asymp, Auto, Exact};
+    // 20 vs 20, one decimal, ties; asymptotic D = 0.35000000000000003.
+    const P35_A: [f64; 20] = [
+        -0.4, -0.3, 0.4, -0.1, -0.2, -1.1, 0.0, -0.4, 1.2, 0.7, 0.0, 0.7, -0.3, 1.1, 0.0, 0.6,
+        -1.3, 0.3, -1.7, -2.0,
+    ];
+    const P35_B: [f64; 20] = [
+        0.3, -0.3, 0.8, 2.8, -0.2, 0.0, 0.8, 1.1, 0.4, 0.4, 1.3, 1.1, -0.4, 0.5, 0.6, -0.5, 0.9,
+        -0.3, 1.6, 0.8,
+    ];
+    // 20 vs 20, one decimal, ties; asymptotic D = 0.44999999999999996.
+    const P45_A: [f64; 20] = [
+        0.6, -0.3, 0.5, -0.9, -0.4, -1.0, 1.1, 0.0, -0.7, -0.4, -0.2, 0.7, -1.6, -1.0, -0.4, 2.5,
+        1.0, -0.1, 0.7, 2.1,
+    ];
+    const P45_B: [f64; 20] = [
+        0.4, 0.2, 1.8, 1.1, 1.3, 0.1, 2.5, 2.3, 1.2, 1.3, -1.4, 1.2, 0.4, 1.0, 1.3, 0.3, -1.1, 1.0,
+        -0.1, 0.3,
+    ];
+    // 10 vs 20 (steps 1/10 and 1/20).
+    const TENTHS_A: [f64; 10] = [0.7, -0.1, -0.8, 0.9, 0.7, -0.6, 1.2, -0.3, -0.3, 0.1];
+    const TENTHS_B: [f64; 20] = [
+        -0.2, 0.2, 0.4, 2.1, 2.1, 0.3, 2.2, 0.6, 1.0, 1.5, 0.9, 3.0, 0.8, -0.6, 1.9, 0.2, 0.3,
+        -2.4, 1.6, 1.4,
+    ];
+    // 3 vs 3: D+ = D- = 1/3 exactly, but in floats D- = 0.33333333333333337
+    // exceeds D+ = 0.3333333333333333, so two-sided takes the negative side.
+    const TIE_BREAK_A: [f64; 3] = [2.0, 4.0, 0.0];
+    const TIE_BREAK_B: [f64; 3] = [2.0, 2.0, 3.0];
+    // 3 vs 3: D- is reached at 1 (in b) and at 2 (in both); SciPy reports
+    // 2, the first in sorted a ++ sorted b.
+    const FIRST_IN_CONCAT_A: [f64; 3] = [5.0, 2.0, 4.0];
+    const FIRST_IN_CONCAT_B: [f64; 3] = [2.0, 5.0, 1.0];
+    // 7 vs 21, integer ties.
+    const SEVENTHS_A: [f64; 7] = [1.0, 4.0, 0.0, 1.0, 1.0, 1.0, 5.0];
+    const SEVENTHS_B: [f64; 21] = [
+        5.0, 6.0, 6.0, 1.0, 1.0, 6.0, 1.0, 1.0, 2.0, 6.0, 3.0, 2.0, 2.0, 3.0, 4.0, 5.0, 4.0, 6.0,
+        1.0, 3.0, 4.0,
+    ];
+    // 3 vs 7, integer ties.
+    const THIRDS_A: [f64; 3] = [2.0, 0.0, 0.0];
+    const THIRDS_B: [f64; 7] = [2.0, 1.0, 4.0, 3.0, 4.0, 3.0, 3.0];
+    // 10 vs 30, one decimal.
+    const THIRTIETHS_A: [f64; 10] = [-0.8, 0.9, -1.5, -0.5, 0.2, -0.7, -0.3, -0.2, 0.4, -0.4];
+    const THIRTIETHS_B: [f64; 30] = [
+        0.8, 0.6, 0.9, 0.7, 2.2, -0.2, 1.7, 0.1, -0.5, 1.7, 0.1, 0.1, -0.9, -1.6, 1.1, -0.7, 1.3,
+        2.3, 0.4, -0.6, 0.9, 1.3, 0.2, 0.5, 1.8, 1.8, 1.2, -0.4, 0.4, 1.1,
+    ];
+    // 11 vs 13, one decimal.
+    const ELEVENTHS_A: [f64; 11] = [-0.2, -0.6, -0.8, -0.6, -0.7, -0.5, 1.1, -0.8, 0.9, 0.4, 0.1];
+    const ELEVENTHS_B: [f64; 13] = [
+        -1.2, -0.9, 1.6, -0.3, 0.1, 0.3, 0.7, -0.6, -1.0, -0.5, -0.7, 0.4, -0.2,
+    ];
+    let cases: &[Calls<&[f64]>] = &[
+        (
+            "P35",
+            &P35_A,
+            &P35_B,
+            &[
+                (TwoSided, Auto, 0.35, 0.17453300569806826, 0.0, 1, Exact),
+                (
+                    TwoSided,
+                    Asymp,
+                    0.35000000000000003,
+                    0.1339605462625002,
+                    0.0,
+                    1,
+                    Asymp,
+                ),
+                (Less, Auto, 0.0, 1.0, 2.8, -1, Exact),
+                (Less, Asymp, -0.0, 1.0, 2.8, -1, Asymp),
+                (Greater, Auto, 0.35, 0.0872943481639134, 0.0, 1, Exact),
+                (
+                    Greater,
+                    Asymp,
+                    0.35000000000000003,
+                    0.060810062625217896,
+                    0.0,
+                    1,
+                    Asymp,
+                ),
+            ],
+        ),
+        (
+            "P45",
+            &P45_A,
+            &P45_B,
+            &[
+                (TwoSided, Auto, 0.45, 0.0335416594061465, 0.0, 1, Exact),
+                (
+                    TwoSided,
+                    Asymp,
+                    0.44999999999999996,
+                    0.022891810311718164,
+                    0.0,
+                    1,
+                    Asymp,
+                ),
+                (Less, Auto, 0.05, 0.9523809523809523, -1.1, -1, Exact),
+                (Less, Asymp, 0.05, 0.9048374180359595, -1.1, -1, Asymp),
+                (Greater, Auto, 0.45, 0.016770835361540015, 0.0, 1, Exact),
+                (
+                    Greater,
+                    Asymp,
+                    0.44999999999999996,
+                    0.011108996538242316,
+                    0.0,
+                    1,
+                    Asymp,
+                ),
+            ],
+        ),
+        (
+            "TENTHS",
+            &TENTHS_A,
+            &TENTHS_B,
+            &[
+                (TwoSided, Auto, 0.45, 0.12180862615645224, 0.1, 1, Exact),
+                (
+                    TwoSided,
+                    Asymp,
+                    0.44999999999999996,
+                    0.08235918175945967,
+                    0.1,
+                    1,
+                    Asymp,
+                ),
+                (Less, Auto, 0.05, 0.9523809523809523, -2.4, -1, Exact),
+                (Less, Asymp, 0.05, 0.9251699970342019, -2.4, -1, Asymp),
+                (Greater, Auto, 0.45, 0.06090631008172238, 0.1, 1, Exact),
+                (
+                    Greater,
+                    Asymp,
+                    0.44999999999999996,
+                    0.04504920239355784,
+                    0.1,
+                    1,
+                    Asymp,
+                ),
+            ],
+        ),
+        (
+            "TIE_BREAK",
+            &TIE_BREAK_A,
+            &TIE_BREAK_B,
+            &[
+                (TwoSided, Auto, 0.3333333333333333, 1.0, 3.0, -1, Exact),
+                (
+                    TwoSided,
+                    Asymp,
+                    0.33333333333333337,
+                    0.9444444444444444,
+                    3.0,
+                    -1,
+                    Asymp,
+                ),
+                (Less, Auto, 0.3333333333333333, 0.75, 3.0, -1, Exact),
+                (
+                    Less,
+                    Asymp,
+                    0.33333333333333337,
+                    0.513417119032592,
+                    3.0,
+                    -1,
+                    Asymp,
+                ),
+                (Greater, Auto, 0.3333333333333333, 0.75, 0.0, 1, Exact),
+                (
+                    Greater,
+                    Asymp,
+                    0.3333333333333333,
+                    0.5134171190325921,
+                    0.0,
+                    1,
+                    Asymp,
+                ),
+            ],
+        ),
+        (
+            "FIRST_IN_CONCAT",
+            &FIRST_IN_CONCAT_A,
+            &FIRST_IN_CONCAT_B,
+            &[
+                (TwoSided, Auto, 0.3333333333333333, 1.0, 2.0, -1, Exact),
+                (
+                    TwoSided,
+                    Asymp,
+                    0.3333333333333333,
+                    0.9444444444444444,
+                    2.0,
+                    -1,
+                    Asymp,
+                ),
+                (Less, Auto, 0.3333333333333333, 0.75, 2.0, -1, Exact),
+                (
+                    Less,
+                    Asymp,
+                    0.3333333333333333,
+                    0.5134171190325921,
+                    2.0,
+                    -1,
+                    Asymp,
+                ),
+                (Greater, Auto, 0.0, 1.0, 4.0, 1, Exact),
+                (Greater, Asymp, 0.0, 1.0, 4.0, 1, Asymp),
+            ],
+        ),
+        (
+            "SEVENTHS",
+            &SEVENTHS_A,
+            &SEVENTHS_B,
+            &[
+                (
+                    TwoSided,
+                    Auto,
+                    0.47619047619047616,
+                    0.15838991925948445,
+                    1.0,
+                    1,
+                    Exact,
+                ),
+                (
+                    TwoSided,
+                    Asymp,
+                    0.4761904761904762,
+                    0.14705670599233467,
+                    1.0,
+                    1,
+                    Asymp,
+                ),
+                (Less, Auto, 0.0, 1.0, 6.0, -1, Exact),
+                (Less, Asymp, -0.0, 1.0, 6.0, -1, Asymp),
+                (
+                    Greater,
+                    Auto,
+                    0.47619047619047616,
+                    0.07919833789399007,
+                    1.0,
+                    1,
+                    Exact,
+                ),
+                (
+                    Greater,
+                    Asymp,
+                    0.4761904761904762,
+                    0.06217652402211629,
+                    1.0,
+                    1,
+                    Asymp,
+                ),
+            ],
+        ),
+        (
+            "THIRDS",
+            &THIRDS_A,
+            &THIRDS_B,
+            &[
+                (
+                    TwoSided,
+                    Auto,
+                    0.7142857142857143,
+                    0.16666666666666666,
+                    2.0,
+                    1,
+                    Exact,
+                ),
+                (
+                    TwoSided,
+                    Asymp,
+                    0.7142857142857143,
+                    0.16326530612244897,
+                    2.0,
+                    1,
+                    Asymp,
+                ),
+                (Less, Auto, 0.0, 1.0, 4.0, -1, Exact),
+                (Less, Asymp, -0.0, 1.0, 4.0, -1, Asymp),
+                (
+                    Greater,
+                    Auto,
+                    0.7142857142857143,
+                    0.08333333333333333,
+                    2.0,
+                    1,
+                    Exact,
+                ),
+                (
+                    Greater,
+                    Asymp,
+                    0.7142857142857143,
+                    0.06317132735251985,
+                    2.0,
+                    1,
+                    Asymp,
+                ),
+            ],
+        ),
+        (
+            "THIRTIETHS",
+            &THIRTIETHS_A,
+            &THIRTIETHS_B,
+            &[
+                (
+                    TwoSided,
+                    Auto,
+                    0.4666666666666667,
+                    0.06343562101077331,
+                    0.4,
+                    1,
+                    Exact,
+                ),
+                (
+                    TwoSided,
+                    Asymp,
+                    0.4666666666666667,
+                    0.040671978645648754,
+                    0.4,
+                    1,
+                    Asymp,
+                ),
+                (
+                    Less,
+                    Auto,
+                    0.03333333333333333,
+                    0.967741935483871,
+                    -1.6,
+                    -1,
+                    Exact,
+                ),
+                (
+                    Less,
+                    Asymp,
+                    0.03333333333333333,
+                    0.9565287391030293,
+                    -1.6,
+                    -1,
+                    Asymp,
+                ),
+                (
+                    Greater,
+                    Auto,
+                    0.4666666666666667,
+                    0.03171787067098163,
+                    0.4,
+                    1,
+                    Exact,
+                ),
+                (
+                    Greater,
+                    Asymp,
+                    0.4666666666666667,
+                    0.025847133974796717,
+                    0.4,
+                    1,
+                    Asymp,
+                ),
+            ],
+        ),
+        (
+            "ELEVENTHS",
+            &ELEVENTHS_A,
+            &ELEVENTHS_B,
+            &[
+                (
+                    TwoSided,
+                    Auto,
+                    0.23076923076923078,
+                    0.8111046478087803,
+                    -0.9,
+                    -1,
+                    Exact,
+                ),
+                (
+                    TwoSided,
+                    Asymp,
+                    0.23076923076923078,
+                    0.8426804116470589,
+                    -0.9,
+                    -1,
+                    Asymp,
+                ),
+                (
+                    Less,
+                    Auto,
+                    0.23076923076923078,
+                    0.4395872193270901,
+                    -0.9,
+                    -1,
+                    Exact,
+                ),
+                (
+                    Less,
+                    Asymp,
+                    0.23076923076923078,
+                    0.4235963173564391,
+                    -0.9,
+                    -1,
+                    Asymp,
+                ),
+                (
+                    Greater,
+                    Auto,
+                    0.08391608391608392,
+                    0.8546806594491343,
+                    -0.5,
+                    1,
+                    Exact,
+                ),
+                (
+                    Greater,
+                    Asymp,
+                    0.08391608391608385,
+                    0.8474688754783851,
+                    -0.5,
+                    1,
+                    Asymp,
+                ),
+            ],
+        ),
+    ];
+
+    for (name, a, b, calls) in cases {
+        for &call in *calls {
+            let r = check_call(name, a, b, call);
+            assert_eq!(r.exact_fallback, None, "{name}");
+        }
+    }
+}
+
+/// As above on large generated samples (`golden`, the same recipe in
+/// Python), where `auto` is asymptotic (a sample above 10 000) or
+/// `asymp` is asked for; `scipy.stats.ks_2samp(a, b, alternative, method)`
+/// with SciPy 1.17.1. In the last case `auto` tries the exact one-sided
+/// count, which overflows (3000 + 700 values): SciPy warns and, like us,
+/// keeps the lattice value `fl(h/lcm)` = 0.021904761904761906 as the
+/// statistic, where `asymp` gives the float difference
+/// 0.021904761904761982.
+#[test]
+fn ks_2samp_statistic_is_scipys_float_bit_for_bit_on_large_samples() {
+    use Alternative::{Greater, Less, TwoSided};
+    use KsMode::{Asymp, Auto, Exact};
+    let golden = |n, step, scale, shift, floor| {
+        Golden {
+            n,
+            step,
+            scale,
+            shift,
+            floor,
+        }
+        .generate()
+    };
+    let cases: [Calls<Vec<f64>>; 4] = [
+        (
+            "12000 vs 7 (steps 1/12000, 1/7)",
+            golden(12000, G1, 1.0, 0.0, false),
+            golden(7, G2, 1.0, 0.1, false),
+            &[
+                (
+                    TwoSided,
+                    Auto,
+                    0.2218095238095238,
+                    0.8140272231925381,
+                    0.36462549575935554,
+                    1,
+                    Asymp,
+                ),
+                (
+                    Less,
+                    Auto,
+                    0.12558333333333338,
+                    0.7375372087938428,
+                    0.8743883312334638,
+                    -1,
+                    Asymp,
+                ),
+                (
+                    Greater,
+                    Auto,
+                    0.2218095238095238,
+                    0.43328907180985266,
+                    0.36462549575935554,
+                    1,
+                    Asymp,
+                ),
+            ],
+        ),
+        (
+            "20000 vs 30 (steps 1/20000, 1/30)",
+            golden(20000, G1, 1.0, 0.0, false),
+            golden(30, G3, 1.0, 0.05, false),
+            &[
+                (
+                    TwoSided,
+                    Auto,
+                    0.14525,
+                    0.5054771509950535,
+                    0.14520575266396918,
+                    1,
+                    Asymp,
+                ),
+                (Less, Auto, -0.0, 1.0, 1.0388820369863725, -1, Asymp),
+                (
+                    Greater,
+                    Auto,
+                    0.14525,
+                    0.25642060894510477,
+                    0.14520575266396918,
+                    1,
+                    Asymp,
+                ),
+            ],
+        ),
+        (
+            "15000 vs 10000 on 50 levels (heavy ties)",
+            golden(15000, G2, 50.0, 0.0, true),
+            golden(10000, G3, 50.0, 0.3, true),
+            &[
+                (
+                    TwoSided,
+                    Auto,
+                    0.006433333333333333,
+                    0.9636544163200815,
+                    5.0,
+                    1,
+                    Asymp,
+                ),
+                (Less, Auto, -0.0, 1.0, 50.0, -1, Asymp),
+                (
+                    Greater,
+                    Auto,
+                    0.006433333333333333,
+                    0.6049207763075333,
+                    5.0,
+                    1,
+                    Asymp,
+                ),
+            ],
+        ),
+        (
+            "3000 vs 700 (steps 1/3000, 1/700)",
+            golden(3000, G3, 1.0, 0.0, false),
+            golden(700, G1, 1.0, 0.02, false),
+            &[
+                (
+                    TwoSided,
+                    Asymp,
+                    0.021904761904761982,
+                    0.9424682263653504,
+                    0.5728432144996987,
+                    1,
+                    Asymp,
+                ),
+                (
+                    TwoSided,
+                    Auto,
+                    0.021904761904761906,
+                    0.9421043032740493,
+                    0.5728432144996987,
+                    1,
+                    Exact,
+                ),
+                (Less, Asymp, -0.0, 1.0, 1.0188137587103836, -1, Asymp),
+                (Less, Auto, 0.0, 1.0, 1.0188137587103836, -1, Exact),
+                (
+                    Greater,
+                    Asymp,
+                    0.021904761904761982,
+                    0.5700536031136086,
+                    0.5728432144996987,
+                    1,
+                    Asymp,
+                ),
+                (
+                    Greater,
+                    Auto,
+                    0.021904761904761906,
+                    0.5700536031136109,
+                    0.5728432144996987,
+                    1,
+                    Asymp,
+                ),
+            ],
+        ),
+    ];
+    for (name, a, b, calls) in &cases {
+        for &call in *calls {
+            check_call(name, a, b, call);
+        }
+    }
+}
+
+/// `KsResult::exact_fallback` is set exactly where SciPy 1.17.1 warns
+/// (`warnings.catch_warnings(record=True)` around
+/// `scipy.stats.ks_2samp(a, b, alternative, method)`), and the statistic
+/// then is SciPy's: `fl(h/lcm)` after an unsuccessful exact attempt
+/// ("ks_2samp: Exact calculation unsuccessful. Switching to
+/// method=asymp."), the float difference when the sizes rule the attempt
+/// out ("Exact ks_2samp calculation not possible with samples sizes 50000
+/// and 49999. Switching to 'asymp'.").
+#[test]
+fn ks_2samp_exact_fallback_matches_scipys_warnings() {
+    use Alternative::{Greater, Less, TwoSided};
+    use KsMode::{Asymp, Auto, Exact};
+    // a = range(700), b = [i + 0.25 for i in range(701)]: one-sided, the
+    // path count C(1401, 700) overflows (SciPy warns for exact and auto).
+    let a: Vec<f64> = (0..700).map(f64::from).collect();
+    let b: Vec<f64> = (0..701).map(|i| f64::from(i) + 0.25).collect();
+    for call in [
+        (
+            Greater,
+            Exact,
+            0.0028530670470756064,
+            0.9914820357678736,
+            699.0,
+            1,
+            Asymp,
+        ),
+        (
+            Greater,
+            Auto,
+            0.0028530670470756064,
+            0.9914820357678736,
+            699.0,
+            1,
+            Asymp,
+        ),
+    ] {
+        let r = check_call("700 vs 701", &a, &b, call);
+        assert_eq!(
+            r.exact_fallback.as_deref(),
+            Some("the count of lattice paths C(1401, 700) overflows a double")
+        );
+    }
+    for call in [
+        (TwoSided, Exact, 0.0028530670470756064, 1.0, 699.0, 1, Exact),
+        (Less, Exact, 0.0, 1.0, 700.25, -1, Exact),
+        (
+            Greater,
+            Asymp,
+            0.0028530670470755526,
+            0.9914820357678739,
+            699.0,
+            1,
+            Asymp,
+        ),
+    ] {
+        let r = check_call("700 vs 701", &a, &b, call);
+        assert_eq!(r.exact_fallback, None, "{call:?}");
+    }
+
+    // a = range(1000), b = a + 0.5: two-sided D = 1/1000, whose exact sum
+    // rounds above 1 (SciPy warns).
+    let a: Vec<f64> = (0..1000).map(f64::from).collect();
+    let b: Vec<f64> = a.iter().map(|x| x + 0.5).collect();
+    let r = check_call(
+        "1000 vs 1000",
+        &a,
+        &b,
+        (TwoSided, Exact, 0.001, 1.0, 9.0, 1, Asymp),
+    );
+    let reason = r.exact_fallback.unwrap();
+    assert!(
+        reason.starts_with("the exact probability rounds to 1.0000000000000"),
+        "{reason}"
+    );
+    assert!(reason.ends_with(", outside [0, 1]"), "{reason}");
+    for call in [
+        (TwoSided, Asymp, 0.0010000000000000009, 1.0, 9.0, 1, Asymp),
+        (Greater, Exact, 0.001, 0.999000999000999, 9.0, 1, Exact),
+    ] {
+        let r = check_call("1000 vs 1000", &a, &b, call);
+        assert_eq!(r.exact_fallback, None, "{call:?}");
+    }
+
+    // 50000 vs 49999: lcm ≥ 2³¹ − 1, no exact attempt (SciPy warns).
+    let a = Golden {
+        n: 50_000,
+        step: G1,
+        scale: 1.0,
+        shift: 0.0,
+        floor: false,
+    }
+    .generate();
+    let b = Golden {
+        n: 49_999,
+        step: G2,
+        scale: 1.0,
+        shift: 0.01,
+        floor: false,
+    }
+    .generate();
+    for call in [
+        (
+            TwoSided,
+            Exact,
+            0.010065069301386065,
+            0.01253898029225043,
+            0.7565753975295593,
+            1,
+            Asymp,
+        ),
+        (Less, Exact, -0.0, 1.0, 1.0099842551333131, -1, Asymp),
+        (
+            Greater,
+            Exact,
+            0.010065069301386065,
+            0.006249240238147496,
+            0.7565753975295593,
+            1,
+            Asymp,
+        ),
+    ] {
+        let r = check_call("50000 vs 49999", &a, &b, call);
+        assert_eq!(
+            r.exact_fallback.as_deref(),
+            Some(
+                "lcm(50000, 49999) = 2499950000 is too large (the exact method needs it below 2^31 - 1)"
+            )
+        );
+    }
+    let r = check_call(
+        "50000 vs 49999",
+        &a,
+        &b,
+        (
+            TwoSided,
+            Asymp,
+            0.010065069301386065,
+            0.01253898029225043,
+            0.7565753975295593,
+            1,
+            Asymp,
+        ),
+    );
+    assert_eq!(r.exact_fallback, None);
 }
 
 #[test]

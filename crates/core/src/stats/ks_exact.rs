@@ -37,18 +37,31 @@
 use super::binomial::Binomials;
 use super::ks::Alternative;
 
+/// Why [`exact_pvalue`] gave up (SciPy's `_attempt_exact_2kssamp`
+/// returning `success = False`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum ExactFailure {
+    /// One-sided, unequal sizes: the lattice-path count `C(m + n, n)` (or
+    /// an intermediate count) overflows `f64` — SciPy's floating-point
+    /// overflow error.
+    Overflow,
+    /// The computed probability (the value carried) rounded outside
+    /// `[0, 1]`, or is NaN.
+    OutOfRange(f64),
+}
+
 /// The exact `P(D ≥ h/ℓ)` for samples of sizes `n1`, `n2` with
-/// `g = gcd(n1, n2)`, or `None` when the computation over- or underflows or
-/// leaves `[0, 1]` (SciPy's `_attempt_exact_2kssamp`).
+/// `g = gcd(n1, n2)`, or why it cannot be computed: it over- or underflows
+/// or leaves `[0, 1]` (SciPy's `_attempt_exact_2kssamp`).
 pub(crate) fn exact_pvalue(
     n1: u64,
     n2: u64,
     g: u64,
     h: u64,
     alternative: Alternative,
-) -> Option<f64> {
+) -> Result<f64, ExactFailure> {
     if h == 0 {
-        return Some(1.0);
+        return Ok(1.0);
     }
     let p = match alternative {
         Alternative::TwoSided if n1 == n2 => prob_outside_square(n1, h),
@@ -59,19 +72,20 @@ pub(crate) fn exact_pvalue(
             let binomials = Binomials::up_to(m + n);
             let total = binomials.get((m + n) as i64, n as i64);
             if !total.is_finite() {
-                return None;
+                return Err(ExactFailure::Overflow);
             }
-            let paths = count_paths_outside(m, n, g, h, &binomials)?;
+            let paths =
+                count_paths_outside(m, n, g, h, &binomials).ok_or(ExactFailure::Overflow)?;
             if paths > total {
-                return None;
+                return Err(ExactFailure::OutOfRange(paths / total));
             }
             paths / total
         }
     };
     if (0.0..=1.0).contains(&p) {
-        Some(p)
+        Ok(p)
     } else {
-        None
+        Err(ExactFailure::OutOfRange(p))
     }
 }
 
@@ -271,8 +285,11 @@ mod tests {
     #[test]
     fn one_sided_overflow_is_a_failure_not_a_number() {
         // C(2100, 1050) overflows f64: the exact one-sided method gives up.
-        assert_eq!(exact_pvalue(1050, 1049, 1, 1000, Alternative::Less), None);
+        assert_eq!(
+            exact_pvalue(1050, 1049, 1, 1000, Alternative::Less),
+            Err(ExactFailure::Overflow)
+        );
         // Equal sizes never overflow.
-        assert!(exact_pvalue(5000, 5000, 5000, 100, Alternative::Less).is_some());
+        assert!(exact_pvalue(5000, 5000, 5000, 100, Alternative::Less).is_ok());
     }
 }
