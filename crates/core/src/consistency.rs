@@ -11,6 +11,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::diagnostics::INCONSISTENCY_WARNING;
 use crate::math::Point3;
 use crate::problem::Problem;
 
@@ -42,7 +43,9 @@ pub struct DistanceDisagreement {
     /// disagreement over the distances it was compared in is taken, and the
     /// largest is named when it is at least twice the next and at least four
     /// pairs count (`None` otherwise, e.g. when every distance disagrees because
-    /// the frames are in different units).
+    /// the frames are in different units). Looked for only when
+    /// [`relative`](Self::relative) is over [`INCONSISTENCY_WARNING`] (`None`
+    /// below it).
     pub likely_culprit: Option<usize>,
     /// That pair's median disagreement, the caller's unit (0 without a culprit).
     pub culprit_median_difference: f64,
@@ -63,6 +66,13 @@ pub struct RigidConsistency {
 impl RigidConsistency {
     /// Compares distances in the two frames. With `compare_scaled`, target
     /// distances are divided by `spread_ratio` first (for similarity methods).
+    /// `source_rms_spread` makes the worst disagreement unit-free
+    /// ([`DistanceDisagreement::relative`]).
+    ///
+    /// The likely culprit is looked for only when the worst disagreement is
+    /// over [`INCONSISTENCY_WARNING`] of the spread, so that consistent data
+    /// (the usual case) pay for one pass over the distances and nothing more;
+    /// below that level [`DistanceDisagreement::likely_culprit`] is `None`.
     ///
     /// ```
     /// use framereg_core::{PointPair, Problem, RigidConsistency};
@@ -76,34 +86,24 @@ impl RigidConsistency {
     ///     (pairs[0].source, pairs[0].target),
     ///     1.0,
     ///     false,
+    ///     1.0,
     /// );
     /// let worst = check.worst.unwrap();
     /// assert_eq!(worst.first.max(worst.second.unwrap()), 2);
     /// assert!((worst.difference - 0.5).abs() < 1e-12 || worst.difference > 0.5);
+    /// assert_eq!(worst.relative, worst.difference);
     /// ```
     pub fn check(
         problem: &Problem<'_>,
         centroids: (Point3, Point3),
         spread_ratio: f64,
         compare_scaled: bool,
+        source_rms_spread: f64,
     ) -> Self {
-        let pairs = problem.pairs();
-        let counts = |i: usize| problem.weight(i) > 0.0;
-        let divisor = if compare_scaled && spread_ratio > 0.0 {
-            spread_ratio
-        } else {
-            1.0
-        };
+        let comparisons = Comparisons::new(problem, centroids, spread_ratio, compare_scaled);
         let mut worst: Option<DistanceDisagreement> = None;
-        // Every pair's disagreements, for its median (see `likely_culprit`).
-        let mut per_pair: Vec<Vec<f64>> = vec![Vec::new(); pairs.len()];
-        let mut consider = |first: usize, second: Option<usize>, source: f64, target: f64| {
-            let target = target / divisor;
+        comparisons.for_each(|first, second, source, target| {
             let difference = (source - target).abs();
-            per_pair[first].push(difference);
-            if let Some(second) = second {
-                per_pair[second].push(difference);
-            }
             if worst.is_none_or(|w| difference > w.difference) {
                 worst = Some(DistanceDisagreement {
                     first,
@@ -116,68 +116,25 @@ impl RigidConsistency {
                     culprit_median_difference: 0.0,
                 });
             }
-        };
-        let all_pairs = pairs.len() <= ALL_PAIRS_LIMIT;
-        if all_pairs {
-            for i in (0..pairs.len()).filter(|&i| counts(i)) {
-                for j in (i + 1..pairs.len()).filter(|&j| counts(j)) {
-                    let source = (pairs[i].source - pairs[j].source).norm();
-                    let target = (pairs[i].target - pairs[j].target).norm();
-                    consider(i, Some(j), source, target);
-                }
-            }
-        } else {
-            let (source_centroid, target_centroid) = centroids;
-            let farthest = (0..pairs.len())
-                .filter(|&i| counts(i))
-                .max_by(|&a, &b| {
-                    let da = (pairs[a].source - source_centroid).norm_squared();
-                    let db = (pairs[b].source - source_centroid).norm_squared();
-                    da.total_cmp(&db)
-                })
-                .unwrap_or(0);
-            let first = (0..pairs.len()).find(|&i| counts(i)).unwrap_or(0);
-            for i in (0..pairs.len()).filter(|&i| counts(i)) {
-                let pair = &pairs[i];
-                consider(
-                    i,
-                    None,
-                    (pair.source - source_centroid).norm(),
-                    (pair.target - target_centroid).norm(),
-                );
-                for anchor in [first, farthest] {
-                    if anchor != i {
-                        let source = (pair.source - pairs[anchor].source).norm();
-                        let target = (pair.target - pairs[anchor].target).norm();
-                        consider(i, Some(anchor), source, target);
-                    }
-                }
-            }
-        }
-        if let Some(worst) = worst.as_mut()
-            && let Some((culprit, median)) = likely_culprit(&mut per_pair)
-        {
-            worst.likely_culprit = Some(culprit);
-            worst.culprit_median_difference = median;
-        }
-        Self {
-            spread_ratio,
-            worst,
-            all_pairs,
-        }
-    }
-
-    /// Fills in the unit-free `relative` figure from the source set's RMS spread.
-    #[must_use]
-    pub fn relative_to(mut self, source_rms_spread: f64) -> Self {
-        if let Some(worst) = self.worst.as_mut() {
+        });
+        if let Some(worst) = worst.as_mut() {
             worst.relative = if source_rms_spread > 0.0 {
                 worst.difference / source_rms_spread
             } else {
                 0.0
             };
+            if worst.relative > INCONSISTENCY_WARNING
+                && let Some((culprit, median)) = likely_culprit(&comparisons)
+            {
+                worst.likely_culprit = Some(culprit);
+                worst.culprit_median_difference = median;
+            }
         }
-        self
+        Self {
+            spread_ratio,
+            worst,
+            all_pairs: comparisons.all_pairs,
+        }
     }
 
     /// Whether one pair stands out as the likely mis-measured one
@@ -193,24 +150,137 @@ impl RigidConsistency {
     }
 }
 
+/// Which distances are compared: all of them up to [`ALL_PAIRS_LIMIT`] pairs,
+/// else each point's distance to the centroid, the first point and the point
+/// farthest from the centroid (pairs of zero weight take no part).
+struct Comparisons<'a> {
+    problem: &'a Problem<'a>,
+    centroids: (Point3, Point3),
+    /// Target distances are divided by this (the spread ratio for similarity
+    /// methods, else 1).
+    divisor: f64,
+    all_pairs: bool,
+}
+
+impl<'a> Comparisons<'a> {
+    fn new(
+        problem: &'a Problem<'a>,
+        centroids: (Point3, Point3),
+        spread_ratio: f64,
+        compare_scaled: bool,
+    ) -> Self {
+        Self {
+            problem,
+            centroids,
+            divisor: if compare_scaled && spread_ratio > 0.0 {
+                spread_ratio
+            } else {
+                1.0
+            },
+            all_pairs: problem.pairs().len() <= ALL_PAIRS_LIMIT,
+        }
+    }
+
+    /// Calls `visit(first, second, source_distance, target_distance)` for every
+    /// compared distance, `second = None` for the distance to the centroid.
+    fn for_each(&self, mut visit: impl FnMut(usize, Option<usize>, f64, f64)) {
+        let pairs = self.problem.pairs();
+        let counts = |i: usize| self.problem.weight(i) > 0.0;
+        let mut compare = |first: usize, second: Option<usize>, source: f64, target: f64| {
+            visit(first, second, source, target / self.divisor);
+        };
+        if self.all_pairs {
+            for i in (0..pairs.len()).filter(|&i| counts(i)) {
+                for j in (i + 1..pairs.len()).filter(|&j| counts(j)) {
+                    let source = (pairs[i].source - pairs[j].source).norm();
+                    let target = (pairs[i].target - pairs[j].target).norm();
+                    compare(i, Some(j), source, target);
+                }
+            }
+            return;
+        }
+        let (source_centroid, target_centroid) = self.centroids;
+        let farthest = (0..pairs.len())
+            .filter(|&i| counts(i))
+            .max_by(|&a, &b| {
+                let da = (pairs[a].source - source_centroid).norm_squared();
+                let db = (pairs[b].source - source_centroid).norm_squared();
+                da.total_cmp(&db)
+            })
+            .unwrap_or(0);
+        let first = (0..pairs.len()).find(|&i| counts(i)).unwrap_or(0);
+        for i in (0..pairs.len()).filter(|&i| counts(i)) {
+            let pair = &pairs[i];
+            compare(
+                i,
+                None,
+                (pair.source - source_centroid).norm(),
+                (pair.target - target_centroid).norm(),
+            );
+            for anchor in [first, farthest] {
+                if anchor != i {
+                    let source = (pair.source - pairs[anchor].source).norm();
+                    let target = (pair.target - pairs[anchor].target).norm();
+                    compare(i, Some(anchor), source, target);
+                }
+            }
+        }
+    }
+}
+
 /// The pair whose median disagreement stands out (at least twice the next
 /// largest, and positive), with that median; `None` with fewer than four pairs
 /// compared, where a median of two or fewer distances cannot tell the bad point
 /// from its neighbours.
-fn likely_culprit(per_pair: &mut [Vec<f64>]) -> Option<(usize, f64)> {
-    let mut medians: Vec<(usize, f64)> = per_pair
-        .iter_mut()
-        .enumerate()
-        .filter(|(_, differences)| !differences.is_empty())
-        .map(|(index, differences)| {
-            differences.sort_by(f64::total_cmp);
-            (index, differences[differences.len() / 2])
-        })
-        .collect();
-    if medians.len() < 4 {
-        return None;
+///
+/// Each pair's disagreements are gathered into one flat buffer, a segment per
+/// pair (counted in a first pass over the comparisons, filled in a second), and
+/// each segment's median is selected in place: three allocations whatever the
+/// number of pairs.
+fn likely_culprit(comparisons: &Comparisons<'_>) -> Option<(usize, f64)> {
+    let n = comparisons.problem.pairs().len();
+    // starts[i]..starts[i + 1] is pair i's segment.
+    let mut starts = vec![0usize; n + 1];
+    comparisons.for_each(|first, second, _, _| {
+        starts[first + 1] += 1;
+        if let Some(second) = second {
+            starts[second + 1] += 1;
+        }
+    });
+    for i in 0..n {
+        starts[i + 1] += starts[i];
     }
-    medians.sort_by(|a, b| b.1.total_cmp(&a.1));
-    let (culprit, median) = medians[0];
-    (median > 0.0 && median >= 2.0 * medians[1].1).then_some((culprit, median))
+    let mut differences = vec![0.0; starts[n]];
+    let mut filled = starts[..n].to_vec();
+    comparisons.for_each(|first, second, source, target| {
+        let difference = (source - target).abs();
+        for end in std::iter::once(first).chain(second) {
+            differences[filled[end]] = difference;
+            filled[end] += 1;
+        }
+    });
+    // The largest and the second-largest median, over the pairs compared.
+    let mut compared = 0;
+    let mut largest: Option<(usize, f64)> = None;
+    let mut second_largest = f64::NEG_INFINITY;
+    for (index, bounds) in starts.windows(2).enumerate() {
+        let segment = &mut differences[bounds[0]..bounds[1]];
+        if segment.is_empty() {
+            continue;
+        }
+        compared += 1;
+        let middle = segment.len() / 2;
+        let median = *segment.select_nth_unstable_by(middle, f64::total_cmp).1;
+        match largest {
+            Some((_, top)) if median <= top => second_largest = second_largest.max(median),
+            _ => {
+                if let Some((_, top)) = largest {
+                    second_largest = top;
+                }
+                largest = Some((index, median));
+            }
+        }
+    }
+    let (culprit, median) = largest?;
+    (compared >= 4 && median > 0.0 && median >= 2.0 * second_largest).then_some((culprit, median))
 }

@@ -199,8 +199,8 @@ impl Diagnostics {
             (source.centroid, target.centroid),
             spread_ratio,
             scale_model == ScaleModel::Similarity,
-        )
-        .relative_to(source.rms_spread);
+            source.rms_spread,
+        );
 
         let mut warnings = Vec::new();
         for (frame, geometry) in [(Frame::Source, &source), (Frame::Target, &target)] {
