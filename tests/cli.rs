@@ -505,6 +505,53 @@ fn a_collinear_first_triple_names_its_pairs_and_the_way_out() {
     );
 }
 
+/// One target typed as 1e9 among points 100 mm apart: least squares names the
+/// pair, its line and the way out (it said "collinear"); ransac rejects it and
+/// says so.
+#[test]
+fn a_gross_blunder_is_named_by_least_squares_and_rejected_by_ransac() {
+    let mut text = format!("{HEADER}\n# a cube of side 100, moved 10 along x\n");
+    for corner in 0..8 {
+        let [x, y, z] = [corner & 1, (corner >> 1) & 1, corner >> 2].map(|b| 100 * b);
+        let target_x = if corner == 2 {
+            "1000000000".to_string()
+        } else {
+            (x + 10).to_string()
+        };
+        text.push_str(&format!("{x},{y},{z},{target_x},{y},{z}\n"));
+    }
+    let message = register_fails("far-blunder", &text, &[]);
+    assert_mentions(
+        &message,
+        &[
+            "line 5:",
+            "target point (columns dst_x,dst_y,dst_z) of pair 2 (line 5)",
+            "median distances",
+            "--method ransac",
+        ],
+    );
+    assert!(!message.contains("collinear ("), "{message}");
+
+    let scratch = Scratch::new("cli", "far-blunder-ransac");
+    let file = scratch.write("pairs.csv", &text);
+    let output = framereg(&["register", p(&file), "-m", "ransac", "--json"]);
+    assert_success(&output);
+    assert_mentions(
+        &stderr(&output),
+        &["warning: the target point (columns dst_x,dst_y,dst_z) of pair 2 (line 5)"],
+    );
+    let value = json(&stdout(&output));
+    let inliers: Vec<bool> = value["inliers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_bool().unwrap())
+        .collect();
+    assert_eq!(inliers, [true, true, false, true, true, true, true, true]);
+    assert!(f64_at(&value, "/rms") < 1e-9, "{value}");
+    assert!((f64_at(&value, "/target_from_source/translation/0") - 10.0).abs() < 1e-9);
+}
+
 fn weighted(weights: [&str; 4]) -> String {
     let mut text = format!("{HEADER},weight\n");
     let rows = [

@@ -208,6 +208,21 @@ fn describe_warning(warning: &Warning, input: &PairsFile) -> String {
         Warning::NearlyCollinear { frame, .. } => {
             format!("{warning} (columns {})", frame_columns(*frame))
         }
+        Warning::FarPoints {
+            frame,
+            pair,
+            count,
+            ratio,
+        } => format!(
+            "the {frame} point (columns {}) of {} lies {ratio:.3e} median distances from the \
+             middle of the set ({count} far {}): the whole set looks collinear, the others \
+             span a volume; the fit went on, expecting {} to be rejected (see the inlier \
+             column)",
+            frame_columns(*frame),
+            input.describe_pair(*pair),
+            if *count == 1 { "pair" } else { "pairs" },
+            if *count == 1 { "it" } else { "them" },
+        ),
         other => other.to_string(),
     }
 }
@@ -299,6 +314,28 @@ fn explain(error: &RegistrationError, input: &PairsFile, method: &str, min: usiz
                 ),
             }
         }
+        RegistrationError::FarPoints {
+            frame,
+            pair,
+            count,
+            ratio,
+        } => CliError::input(
+            input
+                .lines
+                .get(*pair)
+                .map_or(Location::file(file), |&l| Location::line(file, l)),
+            format!(
+                "cannot register: the {frame} point (columns {}) of {} lies {ratio:.3e} median \
+                 distances from the middle of the set ({count} such far {}), so that the \
+                 points look collinear to {method} although the others span a volume; a \
+                 least-squares fit is decided by it and cannot determine the rotation. Check \
+                 that line (a mistyped coordinate or unit?), switch it off with weight 0, or \
+                 let a robust method reject it: --method ransac",
+                frame_columns(*frame),
+                input.describe_pair(*pair),
+                if *count == 1 { "pair" } else { "pairs" },
+            ),
+        ),
         RegistrationError::OutOfRange { frame, extent } => CliError::input(
             Location::file(file),
             format!(

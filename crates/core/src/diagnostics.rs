@@ -14,6 +14,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::consistency::{DistanceDisagreement, RigidConsistency};
 use crate::error::{Frame, RegistrationError};
+use crate::far_points::FarPoints;
 use crate::geometry::PointSetGeometry;
 use crate::moments::PairMoments;
 use crate::problem::Problem;
@@ -56,6 +57,21 @@ pub enum Warning {
     },
     /// The best orthogonal fit was a reflection; the proper rotation was returned.
     Reflection(ReflectionReport),
+    /// A robust method went on although a few points lie so far from the others
+    /// that the whole set looks collinear ([`crate::far_points`]): without them
+    /// the points span a triangle, and the method is expected to reject them.
+    /// (A least-squares method stops with [`RegistrationError::FarPoints`].)
+    FarPoints {
+        /// The frame whose points are far.
+        frame: Frame,
+        /// The 0-based index of the farthest pair.
+        pair: usize,
+        /// How many pairs are far in that frame.
+        count: usize,
+        /// The farthest pair's distance from the median point over the median
+        /// distance.
+        ratio: f64,
+    },
 }
 
 impl fmt::Display for Warning {
@@ -102,6 +118,20 @@ impl fmt::Display for Warning {
                 f.write_str("; a rigid fit cannot absorb that — check the units or use umeyama")
             }
             Warning::Reflection(report) => write!(f, "{report}"),
+            Warning::FarPoints {
+                frame,
+                pair,
+                count,
+                ratio,
+            } => write!(
+                f,
+                "the {frame} point of pair {pair} lies {ratio:.3e} median distances from the \
+                 middle of the set ({count} far {}): the whole set looks collinear, the \
+                 others span a volume; the fit went on, expecting {} to be rejected \
+                 (check the inlier mask)",
+                if *count == 1 { "pair" } else { "pairs" },
+                if *count == 1 { "it" } else { "them" },
+            ),
         }
     }
 }
@@ -155,10 +185,13 @@ impl Diagnostics {
     ///
     /// # Errors
     /// [`RegistrationError::Degenerate`] when either point set is coincident or
-    /// collinear (the source is checked first); [`RegistrationError::OutOfRange`]
-    /// when the points differ but their scatter underflowed to zero or overflowed
-    /// (spreads beyond about 1e-150 to 1e150), which would otherwise read as
-    /// coincident.
+    /// collinear (the source is checked first); [`RegistrationError::FarPoints`]
+    /// when a set looks collinear only because a few of its points lie more than
+    /// [`FAR_FACTOR`](crate::far_points::FAR_FACTOR) median distances out (the
+    /// others span a triangle: a blunder, named by pair);
+    /// [`RegistrationError::OutOfRange`] when the points differ but their scatter
+    /// underflowed to zero or overflowed (spreads beyond about 1e-150 to 1e150),
+    /// which would otherwise read as coincident.
     ///
     /// ```
     /// use framereg_core::{Diagnostics, PairMoments, PointPair, Problem, ScaleModel};
@@ -178,6 +211,51 @@ impl Diagnostics {
         moments: &PairMoments,
         scale_model: ScaleModel,
     ) -> Result<Self, RegistrationError> {
+        Self::prefit_with(problem, moments, scale_model, FarPointPolicy::Reject)
+    }
+
+    /// [`prefit`](Self::prefit) for a method that rejects outliers by itself
+    /// (consensus): a set that looks collinear only because of a few far points
+    /// ([`crate::far_points`]) is not an error but a [`Warning::FarPoints`], and
+    /// the other warnings (nearly collinear, spread mismatch, the relative
+    /// inconsistency) are judged on the points without them.
+    ///
+    /// ```
+    /// use framereg_core::{Diagnostics, PairMoments, PointPair, Problem, RegistrationError,
+    ///     ScaleModel, Warning};
+    /// // A 1 m cube, and one target typed in nanometres.
+    /// let mut pairs: Vec<PointPair> = (0..8)
+    ///     .map(|i| {
+    ///         let corner = [(i & 1) as f64, ((i >> 1) & 1) as f64, (i >> 2) as f64];
+    ///         PointPair::from_arrays(corner, corner)
+    ///     })
+    ///     .collect();
+    /// pairs[3].target.x *= 1e9;
+    /// let problem = Problem::new(&pairs);
+    /// let moments = PairMoments::accumulate(&pairs, None);
+    /// let strict = Diagnostics::prefit(&problem, &moments, ScaleModel::Rigid);
+    /// assert!(matches!(strict, Err(RegistrationError::FarPoints { pair: 3, .. })));
+    /// let robust = Diagnostics::prefit_robust(&problem, &moments, ScaleModel::Rigid)?;
+    /// assert!(matches!(robust.warnings[0], Warning::FarPoints { pair: 3, count: 1, .. }));
+    /// # Ok::<(), RegistrationError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`prefit`](Self::prefit), except [`RegistrationError::FarPoints`].
+    pub fn prefit_robust(
+        problem: &Problem<'_>,
+        moments: &PairMoments,
+        scale_model: ScaleModel,
+    ) -> Result<Self, RegistrationError> {
+        Self::prefit_with(problem, moments, scale_model, FarPointPolicy::Tolerate)
+    }
+
+    fn prefit_with(
+        problem: &Problem<'_>,
+        moments: &PairMoments,
+        scale_model: ScaleModel,
+        far_point_policy: FarPointPolicy,
+    ) -> Result<Self, RegistrationError> {
         let source = PointSetGeometry::from_scatter(
             moments.source_centroid(),
             &moments.source_scatter(),
@@ -191,19 +269,35 @@ impl Diagnostics {
         for (frame, geometry) in [(Frame::Source, &source), (Frame::Target, &target)] {
             out_of_range(problem, frame, geometry)?;
         }
-        source.require_fit(Frame::Source)?;
-        target.require_fit(Frame::Target)?;
-        let spread_ratio = target.rms_spread / source.rms_spread;
+        let mut warnings = Vec::new();
+        // The geometry the warnings are judged on: the whole sets, or, when far
+        // points were tolerated, the sets without them.
+        let (judged_source, judged_target) =
+            match Self::require_fit(problem, [&source, &target], far_point_policy)? {
+                Some((far, core_source, core_target)) => {
+                    warnings.extend(far.iter().map(|far| Warning::FarPoints {
+                        frame: far.frame,
+                        pair: far.farthest,
+                        count: far.pairs.len(),
+                        ratio: far.ratio,
+                    }));
+                    (core_source, core_target)
+                }
+                None => (source, target),
+            };
+        let spread_ratio = judged_target.rms_spread / judged_source.rms_spread;
         let consistency = RigidConsistency::check(
             problem,
             (source.centroid, target.centroid),
             spread_ratio,
             scale_model == ScaleModel::Similarity,
-            source.rms_spread,
+            judged_source.rms_spread,
         );
 
-        let mut warnings = Vec::new();
-        for (frame, geometry) in [(Frame::Source, &source), (Frame::Target, &target)] {
+        for (frame, geometry) in [
+            (Frame::Source, &judged_source),
+            (Frame::Target, &judged_target),
+        ] {
             if geometry.is_nearly_collinear() {
                 warnings.push(Warning::NearlyCollinear {
                     frame,
@@ -279,6 +373,83 @@ impl Diagnostics {
 /// [`RegistrationError::OutOfRange`] when the scatter of `frame` is zero or not
 /// finite although its points differ: the squares under- or overflowed. Only
 /// looked at in that case, so it costs nothing on ordinary data.
+/// What [`Diagnostics::prefit_with`] does with a set that looks collinear only
+/// because of far points.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum FarPointPolicy {
+    /// Least squares: an error naming the farthest point.
+    Reject,
+    /// Consensus methods: a warning, and the warnings judged without them.
+    Tolerate,
+}
+
+impl Diagnostics {
+    /// The degeneracy test of both frames (the source first). A degenerate frame
+    /// whose far points explain it — without the far points of the degenerate
+    /// frames both sets are fine — gives [`RegistrationError::FarPoints`], or,
+    /// tolerated, the far points and the geometries without them.
+    #[allow(clippy::type_complexity)]
+    fn require_fit(
+        problem: &Problem<'_>,
+        [source, target]: [&PointSetGeometry; 2],
+        policy: FarPointPolicy,
+    ) -> Result<Option<(Vec<FarPoints>, PointSetGeometry, PointSetGeometry)>, RegistrationError>
+    {
+        let checks = [
+            (Frame::Source, source.require_fit(Frame::Source)),
+            (Frame::Target, target.require_fit(Frame::Target)),
+        ];
+        let Some(first_error) = checks.iter().find_map(|(_, check)| check.clone().err()) else {
+            return Ok(None);
+        };
+        let mut far = Vec::new();
+        for (frame, check) in &checks {
+            if check.is_err() {
+                match FarPoints::find(problem, *frame) {
+                    Some(found) => far.push(found),
+                    None => return Err(first_error),
+                }
+            }
+        }
+        let pairs = problem.pairs();
+        let weights: Vec<f64> = (0..pairs.len())
+            .map(|i| {
+                if far.iter().any(|f| f.pairs.contains(&i)) {
+                    0.0
+                } else {
+                    problem.weight(i)
+                }
+            })
+            .collect();
+        let moments = PairMoments::accumulate(pairs, Some(&weights));
+        let core_source = PointSetGeometry::from_scatter(
+            moments.source_centroid(),
+            &moments.source_scatter(),
+            moments.weight_sum,
+        );
+        let core_target = PointSetGeometry::from_scatter(
+            moments.target_centroid(),
+            &moments.target_scatter(),
+            moments.weight_sum,
+        );
+        if core_source.degeneracy().is_some() || core_target.degeneracy().is_some() {
+            return Err(first_error);
+        }
+        match policy {
+            FarPointPolicy::Reject => {
+                let worst = &far[0];
+                Err(RegistrationError::FarPoints {
+                    frame: worst.frame,
+                    pair: worst.farthest,
+                    count: worst.pairs.len(),
+                    ratio: worst.ratio,
+                })
+            }
+            FarPointPolicy::Tolerate => Ok(Some((far, core_source, core_target))),
+        }
+    }
+}
+
 fn out_of_range(
     problem: &Problem<'_>,
     frame: Frame,

@@ -159,6 +159,31 @@ pub enum RegistrationError {
         triple: Option<[usize; 3]>,
     },
 
+    /// A few points lie so far from the others that the whole set looks
+    /// collinear, while the others span a triangle
+    /// ([`far_points`](crate::far_points)): a least-squares fit would be decided
+    /// by them and cannot determine the rotation. A blunder, most likely (a
+    /// mistyped coordinate, a wrong unit on one line); robust methods go on with
+    /// a warning instead.
+    #[error(
+        "the {frame} point of pair {pair} lies {ratio:.3e} median distances from the middle of \
+         the set ({count} such far {}): a least-squares fit is decided by it and cannot \
+         determine the rotation; check it, switch it off with weight 0, or use a robust \
+         method (ransac)",
+        if *.count == 1 { "pair" } else { "pairs" }
+    )]
+    FarPoints {
+        /// The frame whose points are far.
+        frame: Frame,
+        /// The 0-based index of the farthest pair.
+        pair: usize,
+        /// How many pairs are far in that frame.
+        count: usize,
+        /// The farthest pair's distance from the median point over the median
+        /// distance (above [`FAR_FACTOR`](crate::far_points::FAR_FACTOR)).
+        ratio: f64,
+    },
+
     /// The points are spread, but so little or so much that the squares of their
     /// spread are not representable (below about 1e-154 or above 1e154 in the
     /// caller's unit), so that no geometry can be computed: rescale them.

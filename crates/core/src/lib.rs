@@ -57,6 +57,7 @@ pub mod consistency;
 pub mod diagnostics;
 pub mod error;
 pub mod estimator;
+pub mod far_points;
 pub mod geometry;
 pub mod mapping;
 pub mod math;

@@ -353,3 +353,92 @@ fn spreads_beyond_the_computable_range_are_out_of_range_not_coincident() {
         "{error:?}"
     );
 }
+
+/// One source point typed a million times too far makes the whole set look
+/// collinear; the error names that pair and the frame, not a line. Strict or
+/// robust, a set that *is* a line (with a far point on it) stays collinear.
+#[test]
+fn a_far_point_is_named_and_a_real_line_stays_collinear() {
+    let mut points = spread_points();
+    points.push([100.0, 100.0, 100.0]);
+    points[2] = [3e8, 1e8, -2e8];
+    // The far point lies in the source frame only: pairs_for maps it rigidly,
+    // so make it far in the source and leave its target where the others are.
+    let mut pairs = pairs_for(&points);
+    pairs[2].target = world_from_robot() * Point3::new(50.0, 60.0, 70.0);
+    match prefit(&pairs) {
+        Err(RegistrationError::FarPoints {
+            frame: Frame::Source,
+            pair: 2,
+            count: 1,
+            ratio,
+        }) => assert!(ratio > 1e5, "{ratio:e}"),
+        other => panic!("{other:?}"),
+    }
+
+    let mut line: Vec<[f64; 3]> = (0..8).map(|i| [10.0 * i as f64, 0.0, 0.0]).collect();
+    line.push([1e9, 0.0, 0.0]);
+    let pairs = pairs_for(&line);
+    let problem = Problem::new(&pairs);
+    let moments = PairMoments::accumulate(&pairs, None);
+    for result in [
+        Diagnostics::prefit(&problem, &moments, ScaleModel::Rigid),
+        Diagnostics::prefit_robust(&problem, &moments, ScaleModel::Rigid),
+    ] {
+        assert!(
+            matches!(
+                result,
+                Err(RegistrationError::Degenerate {
+                    frame: Frame::Source,
+                    kind: Degeneracy::Collinear,
+                    ..
+                })
+            ),
+            "{result:?}"
+        );
+    }
+}
+
+/// The robust prefit goes on past far points, and judges its other warnings on
+/// the points without them: the far target alone would make the target set look
+/// nearly collinear and spread 1e5 times as far as the source.
+#[test]
+fn the_robust_prefit_warns_of_far_points_and_judges_the_rest_without_them() {
+    let mut points = spread_points();
+    points.push([100.0, 100.0, 100.0]);
+    let mut pairs = pairs_for(&points);
+    pairs[4].target = Point3::new(2e9, -1e9, 5e8);
+    let problem = Problem::new(&pairs);
+    let moments = PairMoments::accumulate(&pairs, None);
+    let diagnostics = Diagnostics::prefit_robust(&problem, &moments, ScaleModel::Rigid).unwrap();
+    let warnings = &diagnostics.warnings;
+    assert!(
+        matches!(
+            warnings[0],
+            Warning::FarPoints {
+                frame: Frame::Target,
+                pair: 4,
+                count: 1,
+                ..
+            }
+        ),
+        "{warnings:?}"
+    );
+    // The inconsistency is measured against the spread of the good points, and
+    // the far pair is named as its likely culprit.
+    let Some(Warning::RigidInconsistency(worst)) = warnings.get(1) else {
+        panic!("{warnings:?}")
+    };
+    assert_eq!(worst.likely_culprit, Some(4), "{worst:?}");
+    assert_eq!(warnings.len(), 2, "{warnings:?}");
+    // A far point switched off with weight 0 is no far point at all.
+    let weights: Vec<f64> = (0..pairs.len()).map(|i| f64::from(i != 4)).collect();
+    let problem = problem.with_weights(&weights);
+    let moments = PairMoments::accumulate(&pairs, Some(&weights));
+    let diagnostics = Diagnostics::prefit(&problem, &moments, ScaleModel::Rigid).unwrap();
+    assert!(
+        diagnostics.warnings.is_empty(),
+        "{:?}",
+        diagnostics.warnings
+    );
+}

@@ -8,8 +8,8 @@ use framereg_core::metrics::{
 };
 use framereg_core::testkit::{pairs_through, random_isometry, random_points, random_rotation};
 use framereg_core::{
-    Estimator, Isometry3, Matrix3, PairMoments, Point3, PointPair, Problem, Rotation3,
-    Translation3, UnitQuaternion, Vector3,
+    Estimator, Frame, Isometry3, Matrix3, PairMoments, Point3, PointPair, Problem,
+    RegistrationError, Rotation3, Translation3, UnitQuaternion, Vector3, Warning,
 };
 use framereg_estimators::parallel::{
     Parallelism, accumulate_cross_moments_with, accumulate_moments, accumulate_moments_with,
@@ -331,6 +331,72 @@ fn a_far_row_switched_off_with_weight_zero_costs_no_digits() {
                 registration.diagnostics.warnings.is_empty(),
                 "{name}: {:?}",
                 registration.diagnostics.warnings
+            );
+        }
+    }
+}
+
+/// The same typo left at weight 1: one target at 1e9 among points 1e3 apart makes
+/// the whole target set look collinear (σ₂/σ₁ ≈ 1e-7). The least-squares methods
+/// must say which pair is far, not that the points lie on a line (they did); the
+/// robust ones must reject it and recover the truth — which took offsets about the
+/// median point in IRLS and GNC: about the first pair, which is this one, IRLS
+/// jittered at 1e-6 of the spread and never converged.
+#[test]
+fn a_gross_blunder_in_the_first_target_is_named_or_rejected() {
+    let mut rng = rng(19);
+    let robust = ["ransac", "gnc", "irls"];
+    for info in framereg_estimators::registry::methods() {
+        let name = info.name.as_str();
+        let estimator = framereg_estimators::registry::create(name, &[]).unwrap();
+        for blunder_at in [0, 7] {
+            let (truth, mut pairs) = cloud_at(&mut rng, 1e3, 1e3, 20);
+            pairs[blunder_at].target = Point3::new(1e9, 2e9, -1e9);
+            let result = estimator.estimate(&Problem::new(&pairs));
+            if !robust.contains(&name) {
+                match result {
+                    Err(RegistrationError::FarPoints {
+                        frame: Frame::Target,
+                        pair,
+                        count: 1,
+                        ratio,
+                    }) => {
+                        assert_eq!(pair, blunder_at, "{name}");
+                        assert!(ratio > 1e5, "{name}: {ratio:e}");
+                    }
+                    other => panic!("{name}: {other:?}"),
+                }
+                continue;
+            }
+            let registration = result.unwrap_or_else(|e| panic!("{name}: {e}"));
+            let rotation = rotation_error(&registration.target_from_source, &truth);
+            let translation = translation_error(&registration.target_from_source, &truth) / 1e3;
+            assert!(rotation < 1e-12, "{name}: rotation {rotation:e}");
+            assert!(translation < 1e-12, "{name}: translation {translation:e}");
+            let inliers = registration.inliers.as_deref().unwrap();
+            assert!(!inliers[blunder_at], "{name}");
+            // Noiseless data: IRLS's MAD scale sits at rounding level, where a
+            // clean pair can fall outside its inlier bound; the blunder never is in.
+            let count = inliers.iter().filter(|&&i| i).count();
+            assert!(
+                count == 19 || (name == "irls" && count >= 17),
+                "{name}: {count}"
+            );
+            let warnings = &registration.diagnostics.warnings;
+            assert!(
+                matches!(
+                    warnings[0],
+                    Warning::FarPoints { frame: Frame::Target, pair, count: 1, .. }
+                        if pair == blunder_at
+                ),
+                "{name}: {warnings:?}"
+            );
+            assert!(
+                !warnings.iter().any(|w| matches!(
+                    w,
+                    Warning::NearlyCollinear { .. } | Warning::SpreadMismatch { .. }
+                )),
+                "{name}: {warnings:?}"
             );
         }
     }

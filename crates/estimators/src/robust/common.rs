@@ -88,13 +88,20 @@ pub(crate) fn base_weight(weights: Option<&[f64]>, index: usize) -> f64 {
     weights.map_or(1.0, |weights| weights[index])
 }
 
-/// The pairs as offsets from the first pair, one array per coordinate
-/// (structure of arrays), for the passes a reweighting method repeats every
-/// iteration: squared residuals and weighted moments in loops the compiler can
-/// keep in vector registers. The sums are taken about the first pair of positive
-/// base weight, as [`PairMoments`](framereg_core::PairMoments) takes them, so that
-/// coordinates far from the origin keep their digits (a row switched off with
-/// weight 0 may lie anywhere).
+/// The pairs as offsets from a reference point in each frame, one array per
+/// coordinate (structure of arrays), for the passes a reweighting method repeats
+/// every iteration: squared residuals and weighted moments in loops the compiler
+/// can keep in vector registers.
+///
+/// The references are the coordinate-wise medians of the pairs of positive base
+/// weight ([`median_references`]), so that coordinates far from the origin keep
+/// their digits: the sums `Σ w e dᵀ` lose about `ε |offset|²` to cancellation
+/// when the centroid is subtracted, so the offsets must be of the size of the
+/// inliers' spread. The first pair, which the one-pass kernels take (see
+/// [`PairMoments`](framereg_core::PairMoments)), would not do here: the very
+/// outlier these methods exist to reject may be that pair, and a target typed
+/// as 1e9 among points a metre apart then left IRLS jittering at 1e-6 mm,
+/// never meeting its tolerance.
 #[derive(Debug, Clone)]
 pub(crate) struct CentredPairs {
     source_reference: Point3,
@@ -107,8 +114,7 @@ pub(crate) struct CentredPairs {
 
 impl CentredPairs {
     pub(crate) fn new(pairs: &[PointPair], weights: Option<&[f64]>) -> Self {
-        let (source_reference, target_reference) =
-            framereg_core::PairMoments::default_references(pairs, weights);
+        let (source_reference, target_reference) = median_references(pairs, weights);
         let column = |f: &dyn Fn(&PointPair) -> f64| pairs.iter().map(f).collect::<Vec<f64>>();
         let (sr, tr) = (source_reference, target_reference);
         Self {
@@ -198,6 +204,40 @@ impl CentredPairs {
         let fit = fit_cross_moments(&moments);
         fit.is_finite().then_some(fit)
     }
+}
+
+/// The coordinate-wise medians of the source and of the target points of the
+/// pairs of positive base weight (the upper median of an even count), or the
+/// origin when none counts. Half of the points may be anywhere without moving
+/// them out of the range of the others.
+pub(crate) fn median_references(pairs: &[PointPair], weights: Option<&[f64]>) -> (Point3, Point3) {
+    let counted: Vec<&PointPair> = pairs
+        .iter()
+        .enumerate()
+        .filter(|&(i, _)| base_weight(weights, i) > 0.0)
+        .map(|(_, pair)| pair)
+        .collect();
+    if counted.is_empty() {
+        return (Point3::origin(), Point3::origin());
+    }
+    let mut values = Vec::with_capacity(counted.len());
+    let mut median = |coordinate: &dyn Fn(&PointPair) -> f64| {
+        values.clear();
+        values.extend(counted.iter().map(|pair| coordinate(pair)));
+        let middle = values.len() / 2;
+        *values.select_nth_unstable_by(middle, f64::total_cmp).1
+    };
+    let source = Point3::new(
+        median(&|p| p.source.x),
+        median(&|p| p.source.y),
+        median(&|p| p.source.z),
+    );
+    let target = Point3::new(
+        median(&|p| p.target.x),
+        median(&|p| p.target.y),
+        median(&|p| p.target.z),
+    );
+    (source, target)
 }
 
 /// Adds one pair (offsets `d`, `e`, weight `w`) to lane `lane` of the 17 sums of

@@ -7,7 +7,10 @@
 //! convex surrogate of it (controlled by `μ`) and deforms the surrogate step by step
 //! into the real loss, following the minimum. Each step is a weighted least-squares
 //! fit (the Kabsch kernel: the *non-minimal solver* of the paper) with weights in
-//! closed form, by Black–Rangarajan duality. With noise bound `c̄` (the largest
+//! closed form, by Black–Rangarajan duality. (The input is checked with
+//! [`Diagnostics::prefit_robust`](framereg_core::Diagnostics::prefit_robust): a few
+//! far points that make the set look collinear are a warning, and get rejected.)
+//! With noise bound `c̄` (the largest
 //! residual of an inlier, the data's unit) and residuals `rᵢ`:
 //!
 //! **Truncated least squares** (TLS, `ρ(r) = min(r², c̄²)`; the paper's Eq. 13–14
@@ -302,7 +305,7 @@ impl Estimator for Gnc {
         let weights = problem.weights();
         let n = pairs.len();
         let moments = accumulate_moments_with(pairs, weights, Parallelism::Auto);
-        let diagnostics = Diagnostics::prefit(problem, &moments, ScaleModel::Rigid)?;
+        let diagnostics = Diagnostics::prefit_robust(problem, &moments, ScaleModel::Rigid)?;
         let c2 = params.noise_bound * params.noise_bound;
         let counts = |i: usize| base_weight(weights, i) > 0.0;
 

@@ -19,7 +19,9 @@
 //! robust cost (IRLS is a majorise–minimise method for these kernels); with the
 //! median scale the scale follows the fit and convergence is observed, not
 //! guaranteed. Not converging within [`IrlsParams::max_iterations`] is
-//! [`RegistrationError::NotConverged`] with the last estimate inside.
+//! [`RegistrationError::NotConverged`] with the last estimate inside. The input
+//! is checked with [`Diagnostics::prefit_robust`]: a few far points that make the
+//! set look collinear are a warning, and get rejected.
 //!
 //! Convex kernels (Huber, L1) have one minimum; redescending ones (Cauchy,
 //! Geman–McClure, Tukey, Welsch) reject gross outliers entirely but need a start
@@ -352,7 +354,7 @@ impl Estimator for Irls {
         let pairs = problem.pairs();
         let weights = problem.weights();
         let moments = accumulate_moments_with(pairs, weights, Parallelism::Auto);
-        let diagnostics = Diagnostics::prefit(problem, &moments, ScaleModel::Rigid)?;
+        let diagnostics = Diagnostics::prefit_robust(problem, &moments, ScaleModel::Rigid)?;
         let spread = diagnostics.source.rms_spread;
         let anchor = moments.source_centroid();
         let floor = spread * f64::EPSILON;

@@ -4,8 +4,10 @@
 //!
 //! # The algorithm
 //! 1. **Check the input** like every estimator: [`Problem::validate`] and
-//!    [`Diagnostics::prefit`] on all pairs (collinear data is an error, not a
-//!    consensus problem).
+//!    [`Diagnostics::prefit_robust`] on all pairs (collinear data is an error, not a
+//!    consensus problem; a set that looks collinear only because of a few far
+//!    points, a blunder such as a coordinate typed as 1e9, is a warning, and
+//!    consensus rejects them).
 //! 2. **Hypotheses** (Fischler & Bolles 1981, "Random sample consensus", CACM
 //!    24(6)): hypothesis `h` draws three distinct pairs with its own generator,
 //!    keyed by the seed and `h` ([`sampler`](super::sampler)); with at most
@@ -828,7 +830,7 @@ impl Estimator for Ransac {
             }
         }
         let moments = accumulate_moments_with(pairs, weights, Parallelism::Auto);
-        let diagnostics = Diagnostics::prefit(problem, &moments, ScaleModel::Rigid)?;
+        let diagnostics = Diagnostics::prefit_robust(problem, &moments, ScaleModel::Rigid)?;
 
         let roles: Option<Vec<Role>> = (weights.is_some() || !params.known_inliers.is_empty())
             .then(|| {
