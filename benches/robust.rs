@@ -13,7 +13,9 @@
 //!   it per hypothesis);
 //! - `reweighting/1000-pairs`: `Gnc` (TLS and GM, 50 % outliers) and `Irls`
 //!   (Cauchy and Geman–McClure, 30 %) against one weighted `Kabsch` solve
-//!   (target: under 20 of them);
+//!   (target: under 20 of them), both as `Kabsch::estimate` (with the pre-fit
+//!   checks, which on these contaminated data include the search for the likely
+//!   mis-measured pair) and as the kernel `kabsch_into` alone;
 //! - `minimax/32-pairs`: `Minimax` and `L1` on 32 pairs, 10 % outliers (target:
 //!   minimax under 20 ms).
 //!
@@ -161,6 +163,13 @@ fn reweighting_groups(c: &mut Criterion) {
                 .unwrap()
         })
     });
+    let mut fit = RigidFit::identity();
+    group.bench_function("kabsch-into-weighted", |b| {
+        b.iter(|| {
+            kabsch_into(black_box(&half), Some(&weights), &mut fit);
+            black_box(&fit);
+        })
+    });
     group.finish();
 }
 
@@ -232,6 +241,13 @@ fn print_ratios() {
                 .unwrap(),
         );
     };
+    // The solve alone: on contaminated data the estimate's pre-fit checks also
+    // look for the likely mis-measured pair, which costs more than the solve.
+    let weighted_kernel = || {
+        let mut fit = RigidFit::identity();
+        kabsch_into(&pairs, Some(&weights), &mut fit);
+        black_box(fit);
+    };
 
     let ransac = Ransac::default();
     let (ransac_time, kabsch_time) = paired(
@@ -286,9 +302,18 @@ fn print_ratios() {
             }),
             (50, weighted),
         );
+        let (time_again, kernel) = paired(
+            40,
+            (5, || {
+                black_box(method.estimate(&Problem::new(data)).unwrap());
+            }),
+            (50, weighted_kernel),
+        );
         println!(
-            "ratio {name}: {time:.1} us = {:.1} weighted kabsch solves ({baseline:.2} us) [target: < 20]",
-            time / baseline
+            "ratio {name}: {time:.1} us = {:.1} weighted kabsch estimates ({baseline:.2} us) [target: < 20]; \
+             {time_again:.1} us = {:.1} weighted kabsch_into solves ({kernel:.2} us)",
+            time / baseline,
+            time_again / kernel
         );
     }
 
