@@ -21,6 +21,20 @@ pub const ALL_PAIRS_LIMIT: usize = 64;
 /// The two frames' spreads differ by more than this factor: likely a unit mismatch.
 pub const SPREAD_MISMATCH_TOLERANCE: f64 = 0.05;
 
+/// Whether [`RigidConsistency::check`] looks for the likely mis-measured pair
+/// ([`DistanceDisagreement::likely_culprit`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CulpritSearch {
+    /// When the worst disagreement is over [`INCONSISTENCY_WARNING`]: for the
+    /// least-squares methods, where one bad pair spoils the fit.
+    WhenInconsistent,
+    /// Never: for the robust methods, whose inlier mask names the bad pairs
+    /// (the search costs about as much as the check itself, 30 µs at 1000
+    /// pairs, and RANSAC's whole run is about 150 µs there).
+    Never,
+}
+
 /// The worst disagreement found between a source distance and its target distance.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct DistanceDisagreement {
@@ -69,13 +83,15 @@ impl RigidConsistency {
     /// `source_rms_spread` makes the worst disagreement unit-free
     /// ([`DistanceDisagreement::relative`]).
     ///
-    /// The likely culprit is looked for only when the worst disagreement is
+    /// The likely culprit is looked for (with
+    /// [`CulpritSearch::WhenInconsistent`]) only when the worst disagreement is
     /// over [`INCONSISTENCY_WARNING`] of the spread, so that consistent data
     /// (the usual case) pay for one pass over the distances and nothing more;
-    /// below that level [`DistanceDisagreement::likely_culprit`] is `None`.
+    /// below that level, or with [`CulpritSearch::Never`],
+    /// [`DistanceDisagreement::likely_culprit`] is `None`.
     ///
     /// ```
-    /// use framereg_core::{PointPair, Problem, RigidConsistency};
+    /// use framereg_core::{CulpritSearch, PointPair, Problem, RigidConsistency};
     /// let pairs = [
     ///     PointPair::from_arrays([0.0, 0.0, 0.0], [0.0, 0.0, 0.0]),
     ///     PointPair::from_arrays([1.0, 0.0, 0.0], [0.0, 1.0, 0.0]),
@@ -87,6 +103,7 @@ impl RigidConsistency {
     ///     1.0,
     ///     false,
     ///     1.0,
+    ///     CulpritSearch::WhenInconsistent,
     /// );
     /// let worst = check.worst.unwrap();
     /// assert_eq!(worst.first.max(worst.second.unwrap()), 2);
@@ -99,6 +116,7 @@ impl RigidConsistency {
         spread_ratio: f64,
         compare_scaled: bool,
         source_rms_spread: f64,
+        culprit_search: CulpritSearch,
     ) -> Self {
         let comparisons = Comparisons::new(problem, centroids, spread_ratio, compare_scaled);
         let mut worst: Option<DistanceDisagreement> = None;
@@ -123,7 +141,8 @@ impl RigidConsistency {
             } else {
                 0.0
             };
-            if worst.relative > INCONSISTENCY_WARNING
+            if culprit_search == CulpritSearch::WhenInconsistent
+                && worst.relative > INCONSISTENCY_WARNING
                 && let Some((culprit, median)) = likely_culprit(&comparisons)
             {
                 worst.likely_culprit = Some(culprit);

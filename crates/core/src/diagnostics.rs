@@ -12,7 +12,7 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-use crate::consistency::{DistanceDisagreement, RigidConsistency};
+use crate::consistency::{CulpritSearch, DistanceDisagreement, RigidConsistency};
 use crate::error::{Frame, RegistrationError};
 use crate::far_points::FarPoints;
 use crate::geometry::PointSetGeometry;
@@ -218,7 +218,9 @@ impl Diagnostics {
     /// (consensus): a set that looks collinear only because of a few far points
     /// ([`crate::far_points`]) is not an error but a [`Warning::FarPoints`], and
     /// the other warnings (nearly collinear, spread mismatch, the relative
-    /// inconsistency) are judged on the points without them.
+    /// inconsistency) are judged on the points without them. No likely
+    /// mis-measured pair is looked for ([`CulpritSearch::Never`]): the method's
+    /// inlier mask names the bad pairs.
     ///
     /// ```
     /// use framereg_core::{Diagnostics, PairMoments, PointPair, Problem, RegistrationError,
@@ -292,6 +294,10 @@ impl Diagnostics {
             spread_ratio,
             scale_model == ScaleModel::Similarity,
             judged_source.rms_spread,
+            match far_point_policy {
+                FarPointPolicy::Reject => CulpritSearch::WhenInconsistent,
+                FarPointPolicy::Tolerate => CulpritSearch::Never,
+            },
         );
 
         for (frame, geometry) in [

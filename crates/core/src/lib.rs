@@ -74,7 +74,7 @@ pub mod stats;
 pub mod testkit;
 pub mod triangle;
 
-pub use consistency::{DistanceDisagreement, RigidConsistency};
+pub use consistency::{CulpritSearch, DistanceDisagreement, RigidConsistency};
 pub use diagnostics::{Diagnostics, ScaleModel, Warning};
 pub use error::{Degeneracy, Field, Frame, RegistrationError};
 pub use estimator::Estimator;

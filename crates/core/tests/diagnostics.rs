@@ -424,12 +424,13 @@ fn the_robust_prefit_warns_of_far_points_and_judges_the_rest_without_them() {
         ),
         "{warnings:?}"
     );
-    // The inconsistency is measured against the spread of the good points, and
-    // the far pair is named as its likely culprit.
+    // The inconsistency is measured against the spread of the good points; no
+    // culprit is looked for (the robust method's inlier mask names it).
     let Some(Warning::RigidInconsistency(worst)) = warnings.get(1) else {
         panic!("{warnings:?}")
     };
-    assert_eq!(worst.likely_culprit, Some(4), "{worst:?}");
+    assert!(worst.relative > 1e5, "{worst:?}");
+    assert_eq!(worst.likely_culprit, None, "{worst:?}");
     assert_eq!(warnings.len(), 2, "{warnings:?}");
     // A far point switched off with weight 0 is no far point at all.
     let weights: Vec<f64> = (0..pairs.len()).map(|i| f64::from(i != 4)).collect();
