@@ -258,16 +258,7 @@ impl Diagnostics {
         scale_model: ScaleModel,
         far_point_policy: FarPointPolicy,
     ) -> Result<Self, RegistrationError> {
-        let source = PointSetGeometry::from_scatter(
-            moments.source_centroid(),
-            &moments.source_scatter(),
-            moments.weight_sum,
-        );
-        let target = PointSetGeometry::from_scatter(
-            moments.target_centroid(),
-            &moments.target_scatter(),
-            moments.weight_sum,
-        );
+        let (source, target) = geometries(moments);
         for (frame, geometry) in [(Frame::Source, &source), (Frame::Target, &target)] {
             out_of_range(problem, frame, geometry)?;
         }
@@ -427,17 +418,8 @@ impl Diagnostics {
                 }
             })
             .collect();
-        let moments = PairMoments::accumulate(pairs, Some(&weights));
-        let core_source = PointSetGeometry::from_scatter(
-            moments.source_centroid(),
-            &moments.source_scatter(),
-            moments.weight_sum,
-        );
-        let core_target = PointSetGeometry::from_scatter(
-            moments.target_centroid(),
-            &moments.target_scatter(),
-            moments.weight_sum,
-        );
+        let (core_source, core_target) =
+            geometries(&PairMoments::accumulate(pairs, Some(&weights)));
         if core_source.degeneracy().is_some() || core_target.degeneracy().is_some() {
             return Err(first_error);
         }
@@ -454,6 +436,21 @@ impl Diagnostics {
             FarPointPolicy::Tolerate => Ok(Some((far, core_source, core_target))),
         }
     }
+}
+
+/// The shapes of the source and the target points from their moments.
+fn geometries(moments: &PairMoments) -> (PointSetGeometry, PointSetGeometry) {
+    let source = PointSetGeometry::from_scatter(
+        moments.source_centroid(),
+        &moments.source_scatter(),
+        moments.weight_sum,
+    );
+    let target = PointSetGeometry::from_scatter(
+        moments.target_centroid(),
+        &moments.target_scatter(),
+        moments.weight_sum,
+    );
+    (source, target)
 }
 
 fn out_of_range(
