@@ -215,9 +215,9 @@ fn describe_warning(warning: &Warning, input: &PairsFile) -> String {
             ratio,
         } => format!(
             "the {frame} point (columns {}) of {} lies {ratio:.3e} median distances from the \
-             middle of the set ({count} far {}): the whole set looks collinear, the others \
-             span a volume; the fit went on, expecting {} to be rejected (see the inlier \
-             column)",
+             middle of the set, in this frame only ({count} such far {}): the whole set looks \
+             collinear, though the other points are not; the fit went on, expecting {} to be \
+             rejected (see the inlier column)",
             frame_columns(*frame),
             input.describe_pair(*pair),
             if *count == 1 { "pair" } else { "pairs" },
@@ -319,23 +319,30 @@ fn explain(error: &RegistrationError, input: &PairsFile, method: &str, min: usiz
             pair,
             count,
             ratio,
-        } => CliError::input(
-            input
-                .lines
-                .get(*pair)
-                .map_or(Location::file(file), |&l| Location::line(file, l)),
-            format!(
-                "cannot register: the {frame} point (columns {}) of {} lies {ratio:.3e} median \
-                 distances from the middle of the set ({count} such far {}), so that the \
-                 points look collinear to {method} although the others span a volume; a \
-                 least-squares fit is decided by it and cannot determine the rotation. Check \
-                 that line (a mistyped coordinate or unit?), switch it off with weight 0, or \
-                 let a robust method reject it: --method ransac",
-                frame_columns(*frame),
-                input.describe_pair(*pair),
-                if *count == 1 { "pair" } else { "pairs" },
-            ),
-        ),
+        } => {
+            let (them, pairs) = if *count == 1 {
+                ("it", "pair")
+            } else {
+                ("them", "pairs")
+            };
+            CliError::input(
+                input
+                    .lines
+                    .get(*pair)
+                    .map_or(Location::file(file), |&l| Location::line(file, l)),
+                format!(
+                    "cannot register: the {frame} point (columns {}) of {} lies {ratio:.3e} \
+                     median distances from the middle of the set, in this frame only ({count} \
+                     such far {pairs}), so that the points look collinear to {method} although \
+                     the others are not; a least-squares fit is decided by {them} and cannot \
+                     determine the rotation. Check {them} (a mistyped coordinate or unit?), \
+                     switch {them} off with weight 0, or let a robust method reject {them}: \
+                     --method ransac",
+                    frame_columns(*frame),
+                    input.describe_pair(*pair),
+                ),
+            )
+        }
         RegistrationError::OutOfRange { frame, extent } => CliError::input(
             Location::file(file),
             format!(

@@ -126,9 +126,9 @@ impl fmt::Display for Warning {
             } => write!(
                 f,
                 "the {frame} point of pair {pair} lies {ratio:.3e} median distances from the \
-                 middle of the set ({count} far {}): the whole set looks collinear, the \
-                 others span a volume; the fit went on, expecting {} to be rejected \
-                 (check the inlier mask)",
+                 middle of the set, in this frame only ({count} such far {}): the whole set \
+                 looks collinear, though the other points are not; the fit went on, expecting \
+                 {} to be rejected (check the inlier mask)",
                 if *count == 1 { "pair" } else { "pairs" },
                 if *count == 1 { "it" } else { "them" },
             ),
@@ -155,9 +155,11 @@ fn unit_hint(ratio: f64) -> Option<&'static str> {
 /// What an estimator found out about its input and fit.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Diagnostics {
-    /// Shape of the source points.
+    /// Shape of the source points (without the blunders when
+    /// [`prefit_robust`](Self::prefit_robust) went on past them: see
+    /// [`Warning::FarPoints`]).
     pub source: PointSetGeometry,
-    /// Shape of the target points.
+    /// Shape of the target points (likewise).
     pub target: PointSetGeometry,
     /// Distance agreement between the frames.
     pub consistency: RigidConsistency,
@@ -263,9 +265,10 @@ impl Diagnostics {
             out_of_range(problem, frame, geometry)?;
         }
         let mut warnings = Vec::new();
-        // The geometry the warnings are judged on: the whole sets, or, when far
-        // points were tolerated, the sets without them.
-        let (judged_source, judged_target) =
+        // When blunders were tolerated, the geometries without them: what the
+        // warnings are judged on, what is reported, and what the robust methods
+        // measure their convergence against.
+        let (source, target) =
             match Self::require_fit(problem, [&source, &target], far_point_policy)? {
                 Some((far, core_source, core_target)) => {
                     warnings.extend(far.iter().map(|far| Warning::FarPoints {
@@ -278,23 +281,21 @@ impl Diagnostics {
                 }
                 None => (source, target),
             };
-        let spread_ratio = judged_target.rms_spread / judged_source.rms_spread;
+        let culprit_search = match far_point_policy {
+            FarPointPolicy::Reject => CulpritSearch::WhenInconsistent,
+            FarPointPolicy::Tolerate => CulpritSearch::Never,
+        };
+        let spread_ratio = target.rms_spread / source.rms_spread;
         let consistency = RigidConsistency::check(
             problem,
             (source.centroid, target.centroid),
             spread_ratio,
             scale_model == ScaleModel::Similarity,
-            judged_source.rms_spread,
-            match far_point_policy {
-                FarPointPolicy::Reject => CulpritSearch::WhenInconsistent,
-                FarPointPolicy::Tolerate => CulpritSearch::Never,
-            },
+            source.rms_spread,
+            culprit_search,
         );
 
-        for (frame, geometry) in [
-            (Frame::Source, &judged_source),
-            (Frame::Target, &judged_target),
-        ] {
+        for (frame, geometry) in [(Frame::Source, &source), (Frame::Target, &target)] {
             if geometry.is_nearly_collinear() {
                 warnings.push(Warning::NearlyCollinear {
                     frame,
@@ -308,10 +309,12 @@ impl Diagnostics {
             });
         }
         // With the spreads apart and no single pair to blame (every distance off by
-        // the same factor: a unit mismatch), the spread warning says it all.
+        // the same factor: a unit mismatch), the spread warning says it all. When
+        // no culprit was looked for, nothing is known, and both warnings stand.
         let explained_by_spread = warnings
             .iter()
             .any(|w| matches!(w, Warning::SpreadMismatch { .. }))
+            && culprit_search == CulpritSearch::WhenInconsistent
             && !consistency.has_culprit();
         if let Some(worst) = consistency
             .worst
@@ -367,9 +370,6 @@ impl Diagnostics {
     }
 }
 
-/// [`RegistrationError::OutOfRange`] when the scatter of `frame` is zero or not
-/// finite although its points differ: the squares under- or overflowed. Only
-/// looked at in that case, so it costs nothing on ordinary data.
 /// What [`Diagnostics::prefit_with`] does with a set that looks collinear only
 /// because of far points.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -381,10 +381,13 @@ enum FarPointPolicy {
 }
 
 impl Diagnostics {
-    /// The degeneracy test of both frames (the source first). A degenerate frame
-    /// whose far points explain it — without the far points of the degenerate
-    /// frames both sets are fine — gives [`RegistrationError::FarPoints`], or,
-    /// tolerated, the far points and the geometries without them.
+    /// The degeneracy test of both frames (the source first). When every
+    /// degenerate frame has blunders ([`FarPoints::find`]: far in that frame
+    /// only) and both sets are fine without them, that is
+    /// [`RegistrationError::FarPoints`], or, tolerated, the blunders and the
+    /// geometries without them; otherwise the error of the first degenerate
+    /// frame that no blunder explains (or of the first, if the sets are still
+    /// degenerate without the blunders).
     #[allow(clippy::type_complexity)]
     fn require_fit(
         problem: &Problem<'_>,
@@ -401,10 +404,11 @@ impl Diagnostics {
         };
         let mut far = Vec::new();
         for (frame, check) in &checks {
-            if check.is_err() {
+            if let Err(error) = check {
                 match FarPoints::find(problem, *frame) {
                     Some(found) => far.push(found),
-                    None => return Err(first_error),
+                    // No blunder explains this frame: its own error stands.
+                    None => return Err(error.clone()),
                 }
             }
         }
@@ -453,6 +457,9 @@ fn geometries(moments: &PairMoments) -> (PointSetGeometry, PointSetGeometry) {
     (source, target)
 }
 
+/// [`RegistrationError::OutOfRange`] when the scatter of `frame` is zero or not
+/// finite although its points differ: the squares under- or overflowed. Only
+/// looked at in that case, so it costs nothing on ordinary data.
 fn out_of_range(
     problem: &Problem<'_>,
     frame: Frame,

@@ -159,18 +159,19 @@ pub enum RegistrationError {
         triple: Option<[usize; 3]>,
     },
 
-    /// A few points lie so far from the others that the whole set looks
-    /// collinear, while the others span a triangle
+    /// A few points lie so far from the others, in one frame only, that the
+    /// whole set looks collinear, while the others span a triangle
     /// ([`far_points`](crate::far_points)): a least-squares fit would be decided
     /// by them and cannot determine the rotation. A blunder, most likely (a
     /// mistyped coordinate, a wrong unit on one line); robust methods go on with
     /// a warning instead.
     #[error(
         "the {frame} point of pair {pair} lies {ratio:.3e} median distances from the middle of \
-         the set ({count} such far {}): a least-squares fit is decided by it and cannot \
-         determine the rotation; check it, switch it off with weight 0, or use a robust \
-         method (ransac)",
-        if *.count == 1 { "pair" } else { "pairs" }
+         the set, in this frame only ({count} such far {}): a least-squares fit is decided by \
+         {them} and cannot determine the rotation; check {them}, switch {them} off with weight \
+         0, or use a robust method (ransac)",
+        if *.count == 1 { "pair" } else { "pairs" },
+        them = if *.count == 1 { "it" } else { "them" }
     )]
     FarPoints {
         /// The frame whose points are far.

@@ -7,7 +7,7 @@
 //! singular value by orders of magnitude while the others stay at the spread of
 //! the good points, so that `σ₂/σ₁` falls below
 //! [`COLLINEAR_RATIO`](crate::geometry::COLLINEAR_RATIO) and the set *looks*
-//! collinear although its other points span a volume. For a least-squares method
+//! collinear although its other points do not lie on a line. For a least-squares method
 //! that is still fatal (the far point dominates every sum, and the rotation about
 //! the line to it is determined only to about `ε (σ₁/σ₂)²`), but the error should
 //! name the point, not call the set a line; a robust method can simply proceed,
@@ -16,10 +16,12 @@
 //! [`FarPoints::find`] tells the two apart with statistics that one far point
 //! cannot move: each point's distance from the coordinate-wise median of the
 //! points of positive weight, against the median of those distances. A point
-//! more than [`FAR_FACTOR`] median distances out is far. (At most half of the
-//! points can be, so the median stays a distance between good points.) It runs
-//! only when the whole set has already been found degenerate, so well-spread data
-//! never pay for it.
+//! more than [`FAR_FACTOR`] median distances out is far. (While fewer than half
+//! of the points are far, the median stays a distance between good points.) A
+//! *blunder* is far in one frame only: a point far out in both frames is a real
+//! measurement that the registration must fit, and a set dominated by it stays
+//! degenerate. It all runs only when a set has already been found degenerate, so
+//! well-spread data never pay for it.
 
 use serde::{Deserialize, Serialize};
 
@@ -32,7 +34,7 @@ use crate::problem::Problem;
 /// of the set; measured points a hundred of those out do not occur by accident).
 pub const FAR_FACTOR: f64 = 100.0;
 
-/// The far points of one frame (see the [module docs](self)).
+/// The blunders of one frame (see the [module docs](self)).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FarPoints {
     /// The frame whose points were tested.
@@ -48,13 +50,15 @@ pub struct FarPoints {
 }
 
 impl FarPoints {
-    /// The far points of `frame` among the pairs of positive weight, or `None`
-    /// when there is none (or the median distance is zero: then more than half
-    /// of the points coincide, and no distance is "far" relative to it).
+    /// The blunders of `frame` among the pairs of positive weight: the pairs
+    /// more than [`FAR_FACTOR`] median distances out in `frame` but not in the
+    /// other frame. `None` when there is none, or when a median distance is zero
+    /// (more than half of the points coincide, and no distance is "far"
+    /// relative to it).
     ///
     /// ```
     /// use framereg_core::{Frame, PointPair, Problem, far_points::FarPoints};
-    /// // Eight points of a 1 m cube, and one typed as 1e9.
+    /// // Eight points of a 1 m cube, and one whose target was typed as 1e9.
     /// let mut pairs: Vec<PointPair> = (0..8)
     ///     .map(|i| {
     ///         let corner = [(i & 1) as f64, ((i >> 1) & 1) as f64, (i >> 2) as f64];
@@ -67,42 +71,25 @@ impl FarPoints {
     /// assert_eq!((far.farthest, far.pairs.clone()), (8, vec![8]));
     /// assert!(far.ratio > 1e8);
     /// assert!(FarPoints::find(&problem, Frame::Source).is_none());
+    ///
+    /// // Far out in both frames: a real measurement, not a blunder.
+    /// pairs[8] = PointPair::from_arrays([1e9, 0.5, 0.5], [1e9, 0.5, 0.5]);
+    /// assert!(FarPoints::find(&Problem::new(&pairs), Frame::Target).is_none());
     /// ```
     pub fn find(problem: &Problem<'_>, frame: Frame) -> Option<Self> {
-        let pairs = problem.pairs();
-        let counted: Vec<usize> = (0..pairs.len())
-            .filter(|&i| problem.weight(i) > 0.0)
-            .collect();
-        if counted.is_empty() {
-            return None;
-        }
-        let point = |i: usize| match frame {
-            Frame::Source => pairs[i].source,
-            Frame::Target => pairs[i].target,
+        let other = match frame {
+            Frame::Source => Frame::Target,
+            Frame::Target => Frame::Source,
         };
-        let mut scratch: Vec<f64> = Vec::with_capacity(counted.len());
-        let mut median_of = |values: &mut dyn Iterator<Item = f64>| {
-            scratch.clear();
-            scratch.extend(values);
-            let middle = scratch.len() / 2;
-            *scratch.select_nth_unstable_by(middle, f64::total_cmp).1
-        };
-        let centre = Point3::from(Vector3::from_fn(|axis, _| {
-            median_of(&mut counted.iter().map(|&i| point(i)[axis]))
-        }));
-        let distances: Vec<f64> = counted
+        let here = distance_ratios(problem, frame)?;
+        let there = distance_ratios(problem, other)?;
+        let far: Vec<(usize, f64)> = here
             .iter()
-            .map(|&i| (point(i) - centre).norm())
-            .collect();
-        let median_distance = median_of(&mut distances.iter().copied());
-        if median_distance.is_nan() || median_distance <= 0.0 {
-            return None;
-        }
-        let far: Vec<(usize, f64)> = counted
-            .iter()
-            .zip(&distances)
-            .map(|(&i, &distance)| (i, distance / median_distance))
-            .filter(|&(_, ratio)| ratio > FAR_FACTOR)
+            .zip(&there)
+            .filter(|&(&(_, ratio), &(_, other_ratio))| {
+                ratio > FAR_FACTOR && other_ratio <= FAR_FACTOR
+            })
+            .map(|(&far, _)| far)
             .collect();
         let &(farthest, ratio) = far.iter().max_by(|a, b| a.1.total_cmp(&b.1))?;
         Some(Self {
@@ -112,4 +99,46 @@ impl FarPoints {
             pairs: far.iter().map(|&(i, _)| i).collect(),
         })
     }
+}
+
+/// `(pair, distance from the median point over the median distance)` for every
+/// pair of positive weight, in input order, in `frame`; `None` when none counts
+/// or the median distance is zero.
+fn distance_ratios(problem: &Problem<'_>, frame: Frame) -> Option<Vec<(usize, f64)>> {
+    let pairs = problem.pairs();
+    let counted: Vec<usize> = (0..pairs.len())
+        .filter(|&i| problem.weight(i) > 0.0)
+        .collect();
+    if counted.is_empty() {
+        return None;
+    }
+    let point = |i: usize| match frame {
+        Frame::Source => pairs[i].source,
+        Frame::Target => pairs[i].target,
+    };
+    let mut scratch: Vec<f64> = Vec::with_capacity(counted.len());
+    let mut median_of = |values: &mut dyn Iterator<Item = f64>| {
+        scratch.clear();
+        scratch.extend(values);
+        let middle = scratch.len() / 2;
+        *scratch.select_nth_unstable_by(middle, f64::total_cmp).1
+    };
+    let centre = Point3::from(Vector3::from_fn(|axis, _| {
+        median_of(&mut counted.iter().map(|&i| point(i)[axis]))
+    }));
+    let distances: Vec<f64> = counted
+        .iter()
+        .map(|&i| (point(i) - centre).norm())
+        .collect();
+    let median_distance = median_of(&mut distances.iter().copied());
+    if median_distance.is_nan() || median_distance <= 0.0 {
+        return None;
+    }
+    Some(
+        counted
+            .iter()
+            .zip(&distances)
+            .map(|(&i, &distance)| (i, distance / median_distance))
+            .collect(),
+    )
 }

@@ -443,3 +443,92 @@ fn the_robust_prefit_warns_of_far_points_and_judges_the_rest_without_them() {
         diagnostics.warnings
     );
 }
+
+/// Found by review. A point far out in *both* frames is a real measurement, not a
+/// blunder: nine jittered reads of one point and one more a unit away are two
+/// locations — degenerate, whichever prefit. And when the source's blunder
+/// explains the source but the target is a line of its own, the target's error
+/// is the one given.
+#[test]
+fn only_a_point_far_in_one_frame_is_a_blunder_and_the_frame_it_cannot_explain_is_named() {
+    let jitter = [-1e-7, 0.0, 1e-7];
+    let mut points: Vec<[f64; 3]> = (0..9)
+        .map(|k| {
+            [
+                1.0 + jitter[k % 3],
+                1.0 + jitter[(k / 3) % 3],
+                1.0 + jitter[(k + 1) % 3],
+            ]
+        })
+        .collect();
+    points.push([2.0, 1.0, 1.0]);
+    let pairs: Vec<PointPair> = points
+        .iter()
+        .map(|&p| PointPair::from_arrays(p, p))
+        .collect();
+    let problem = Problem::new(&pairs);
+    let moments = PairMoments::accumulate(&pairs, None);
+    for result in [
+        Diagnostics::prefit(&problem, &moments, ScaleModel::Rigid),
+        Diagnostics::prefit_robust(&problem, &moments, ScaleModel::Rigid),
+    ] {
+        assert!(
+            matches!(result, Err(RegistrationError::Degenerate { .. })),
+            "{result:?}"
+        );
+    }
+
+    // A cube with one source typed as 1e9, against targets on a line.
+    let mut pairs: Vec<PointPair> = (0..8)
+        .map(|i| {
+            let corner = [(i & 1) as f64, ((i >> 1) & 1) as f64, (i >> 2) as f64];
+            PointPair::from_arrays(corner, [i as f64, 0.0, 0.0])
+        })
+        .collect();
+    pairs[5].source.x = 1e9;
+    let problem = Problem::new(&pairs);
+    let moments = PairMoments::accumulate(&pairs, None);
+    for result in [
+        Diagnostics::prefit(&problem, &moments, ScaleModel::Rigid),
+        Diagnostics::prefit_robust(&problem, &moments, ScaleModel::Rigid),
+    ] {
+        assert!(
+            matches!(
+                result,
+                Err(RegistrationError::Degenerate {
+                    frame: Frame::Target,
+                    kind: Degeneracy::Collinear,
+                    ..
+                })
+            ),
+            "{result:?}"
+        );
+    }
+}
+
+/// Found by review: the robust prefit looks for no culprit, so it cannot tell a
+/// unit mismatch from one bad pair, and keeps the inconsistency warning beside
+/// the spread warning instead of letting the spread explain it away.
+#[test]
+fn the_robust_prefit_keeps_the_inconsistency_beside_a_spread_mismatch() {
+    let mut points = spread_points();
+    points.push([100.0, 100.0, 100.0]);
+    let mut pairs = pairs_for(&points);
+    pairs[1].target.x += 500.0;
+    let problem = Problem::new(&pairs);
+    let moments = PairMoments::accumulate(&pairs, None);
+    let robust = Diagnostics::prefit_robust(&problem, &moments, ScaleModel::Rigid).unwrap();
+    let kinds: Vec<&str> = robust
+        .warnings
+        .iter()
+        .map(|w| match w {
+            Warning::SpreadMismatch { .. } => "spread",
+            Warning::RigidInconsistency(_) => "inconsistency",
+            _ => "other",
+        })
+        .collect();
+    assert_eq!(kinds, ["spread", "inconsistency"], "{:?}", robust.warnings);
+    // The strict prefit names the culprit, and so keeps the warning too.
+    let strict = Diagnostics::prefit(&problem, &moments, ScaleModel::Rigid).unwrap();
+    assert!(strict.consistency.has_culprit(), "{:?}", strict.consistency);
+}

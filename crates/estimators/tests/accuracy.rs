@@ -349,19 +349,23 @@ fn a_gross_blunder_in_the_first_target_is_named_or_rejected() {
     for info in framereg_estimators::registry::methods() {
         let name = info.name.as_str();
         let estimator = framereg_estimators::registry::create(name, &[]).unwrap();
-        for blunder_at in [0, 7] {
+        for (blunder_at, frame) in [(0, Frame::Target), (7, Frame::Target), (3, Frame::Source)] {
             let (truth, mut pairs) = cloud_at(&mut rng, 1e3, 1e3, 20);
-            pairs[blunder_at].target = Point3::new(1e9, 2e9, -1e9);
+            let blunder = Point3::new(1e9, 2e9, -1e9);
+            match frame {
+                Frame::Source => pairs[blunder_at].source = blunder,
+                Frame::Target => pairs[blunder_at].target = blunder,
+            }
             let result = estimator.estimate(&Problem::new(&pairs));
             if !robust.contains(&name) {
                 match result {
                     Err(RegistrationError::FarPoints {
-                        frame: Frame::Target,
+                        frame: blamed,
                         pair,
                         count: 1,
                         ratio,
                     }) => {
-                        assert_eq!(pair, blunder_at, "{name}");
+                        assert_eq!((pair, blamed), (blunder_at, frame), "{name}");
                         assert!(ratio > 1e5, "{name}: {ratio:e}");
                     }
                     other => panic!("{name}: {other:?}"),
@@ -386,8 +390,8 @@ fn a_gross_blunder_in_the_first_target_is_named_or_rejected() {
             assert!(
                 matches!(
                     warnings[0],
-                    Warning::FarPoints { frame: Frame::Target, pair, count: 1, .. }
-                        if pair == blunder_at
+                    Warning::FarPoints { frame: blamed, pair, count: 1, .. }
+                        if pair == blunder_at && blamed == frame
                 ),
                 "{name}: {warnings:?}"
             );

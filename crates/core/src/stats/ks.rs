@@ -435,6 +435,9 @@ fn describe_failure(failure: ExactFailure, n1: u64, n2: u64) -> String {
             n1 + n2,
             n1.min(n2)
         ),
+        ExactFailure::OutOfRange(p) if p.is_nan() => {
+            "the exact probability is not a number (its terms under- or overflow)".to_string()
+        }
         ExactFailure::OutOfRange(p) => {
             format!("the exact probability rounds to {p}, outside [0, 1]")
         }

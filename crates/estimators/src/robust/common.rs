@@ -93,8 +93,8 @@ pub(crate) fn base_weight(weights: Option<&[f64]>, index: usize) -> f64 {
 /// every iteration: squared residuals and weighted moments in loops the compiler
 /// can keep in vector registers.
 ///
-/// The references are coordinate-wise medians of (a sample of) the pairs of
-/// positive base weight ([`median_references`]), so that coordinates far from the origin keep
+/// The references are the coordinate-wise medians of the pairs of positive base
+/// weight ([`median_references`]), so that coordinates far from the origin keep
 /// their digits: the sums `Σ w e dᵀ` lose about `ε |offset|²` to cancellation
 /// when the centroid is subtracted, so the offsets must be of the size of the
 /// inliers' spread. The first pair, which the one-pass kernels take (see
@@ -206,32 +206,24 @@ impl CentredPairs {
     }
 }
 
-/// Pairs whose medians [`median_references`] takes: evenly spaced through the
-/// pairs of positive weight, so that the cost does not grow with their number.
-const REFERENCE_SAMPLE: usize = 65;
-
-/// The coordinate-wise medians of the source and of the target points of up to
-/// [`REFERENCE_SAMPLE`] pairs of positive base weight, evenly spaced through them
-/// (the upper median of an even count), or the origin when none counts. Fewer
-/// than half of the sampled points lying anywhere cannot move the medians out of
-/// the range of the others, and a reference needs no more than that: any point
-/// among the inliers keeps their digits. (Over every pair, the six selections
-/// made IRLS 4–7 % slower at 1000 pairs, `reweighting` group of
-/// `benches/robust.rs`.)
+/// The coordinate-wise medians of the source and of the target points of the
+/// pairs of positive base weight (the upper median of an even count), or the
+/// origin when none counts. Fewer than half of the pairs lying anywhere cannot
+/// move the medians out of the range of the others, and a reference needs no
+/// more than that: any point among the inliers keeps their digits. (Six
+/// selections over every pair: 4–7 % of IRLS at 1000 pairs, `reweighting`
+/// group of `benches/robust.rs`. An evenly spaced sample of 65 pairs was
+/// cheaper, but a blunder on every tenth row of 650 would have been all of it.)
 pub(crate) fn median_references(pairs: &[PointPair], weights: Option<&[f64]>) -> (Point3, Point3) {
-    let positive: Vec<&PointPair> = pairs
+    let counted: Vec<&PointPair> = pairs
         .iter()
         .enumerate()
         .filter(|&(i, _)| base_weight(weights, i) > 0.0)
         .map(|(_, pair)| pair)
         .collect();
-    if positive.is_empty() {
+    if counted.is_empty() {
         return (Point3::origin(), Point3::origin());
     }
-    let taken = positive.len().min(REFERENCE_SAMPLE);
-    let counted: Vec<&PointPair> = (0..taken)
-        .map(|k| positive[k * positive.len() / taken])
-        .collect();
     let mut values = Vec::with_capacity(counted.len());
     let mut median = |coordinate: &dyn Fn(&PointPair) -> f64| {
         values.clear();

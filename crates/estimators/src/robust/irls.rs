@@ -355,8 +355,11 @@ impl Estimator for Irls {
         let weights = problem.weights();
         let moments = accumulate_moments_with(pairs, weights, Parallelism::Auto);
         let diagnostics = Diagnostics::prefit_robust(problem, &moments, ScaleModel::Rigid)?;
+        // The source's spread and centroid, without any blunders that the robust
+        // prefit went past (a source typed as 1e9 would make the motion test
+        // 1e5 times too lenient).
         let spread = diagnostics.source.rms_spread;
-        let anchor = moments.source_centroid();
+        let anchor = diagnostics.source.centroid;
         let floor = spread * f64::EPSILON;
         let kernel = params.kernel;
         let constant = params.constant();
