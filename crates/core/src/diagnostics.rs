@@ -2,7 +2,10 @@
 //!
 //! Every estimator runs [`Diagnostics::prefit`] before fitting: the degeneracy test
 //! on both point sets (an `Err` when a rotation cannot be determined), the rigid
-//! consistency check, and warnings for what is suspicious but not fatal. After the
+//! consistency check, and warnings for what is suspicious but not fatal. The
+//! consensus methods run [`Diagnostics::prefit_robust`] instead, which goes on past
+//! a blunder that only makes a set look collinear ([`crate::far_points`]) and
+//! leaves naming the bad pairs to their inlier mask. After the
 //! fit the estimator adds what it knows (a wanted reflection, iterations, the
 //! triangle of the 3-point method) and [`Registration`](crate::Registration) adds
 //! the residual figures.
