@@ -14,6 +14,7 @@ use serde::{Deserialize, Serialize};
 use crate::diagnostics::INCONSISTENCY_WARNING;
 use crate::math::Point3;
 use crate::problem::Problem;
+use crate::stats::upper_median_in_place;
 
 /// Up to this many pairs, every pairwise distance is compared.
 pub const ALL_PAIRS_LIMIT: usize = 64;
@@ -179,6 +180,9 @@ struct Comparisons<'a> {
     /// methods, else 1).
     divisor: f64,
     all_pairs: bool,
+    /// Above [`ALL_PAIRS_LIMIT`]: the first pair of positive weight and the one
+    /// farthest from the source centroid (found once, for every pass).
+    anchors: [usize; 2],
 }
 
 impl<'a> Comparisons<'a> {
@@ -188,6 +192,22 @@ impl<'a> Comparisons<'a> {
         spread_ratio: f64,
         compare_scaled: bool,
     ) -> Self {
+        let pairs = problem.pairs();
+        let all_pairs = pairs.len() <= ALL_PAIRS_LIMIT;
+        let counted = || (0..pairs.len()).filter(|&i| problem.weight(i) > 0.0);
+        let anchors = if all_pairs {
+            [0, 0]
+        } else {
+            let source_centroid = centroids.0;
+            let farthest = counted()
+                .max_by(|&a, &b| {
+                    let da = (pairs[a].source - source_centroid).norm_squared();
+                    let db = (pairs[b].source - source_centroid).norm_squared();
+                    da.total_cmp(&db)
+                })
+                .unwrap_or(0);
+            [counted().next().unwrap_or(0), farthest]
+        };
         Self {
             problem,
             centroids,
@@ -196,7 +216,8 @@ impl<'a> Comparisons<'a> {
             } else {
                 1.0
             },
-            all_pairs: problem.pairs().len() <= ALL_PAIRS_LIMIT,
+            all_pairs,
+            anchors,
         }
     }
 
@@ -229,15 +250,6 @@ impl<'a> Comparisons<'a> {
             return;
         }
         let (source_centroid, target_centroid) = self.centroids;
-        let farthest = (0..pairs.len())
-            .filter(|&i| counts(i))
-            .max_by(|&a, &b| {
-                let da = (pairs[a].source - source_centroid).norm_squared();
-                let db = (pairs[b].source - source_centroid).norm_squared();
-                da.total_cmp(&db)
-            })
-            .unwrap_or(0);
-        let first = (0..pairs.len()).find(|&i| counts(i)).unwrap_or(0);
         for i in (0..pairs.len()).filter(|&i| counts(i)) {
             let pair = &pairs[i];
             compare(
@@ -246,7 +258,7 @@ impl<'a> Comparisons<'a> {
                 (pair.source - source_centroid).norm(),
                 (pair.target - target_centroid).norm(),
             );
-            for anchor in [first, farthest] {
+            for anchor in self.anchors {
                 if anchor != i {
                     let source = (pair.source - pairs[anchor].source).norm();
                     let target = (pair.target - pairs[anchor].target).norm();
@@ -305,77 +317,53 @@ fn all_pairs_medians(comparisons: &Comparisons<'_>) -> Vec<(usize, f64)> {
         .filter_map(|(index, row)| {
             row_values.clear();
             row_values.extend(row.iter().copied().filter(|d| !d.is_nan()));
-            (!row_values.is_empty()).then(|| (index, upper_median(&mut row_values)))
+            Some((index, upper_median_in_place(&mut row_values)?))
         })
         .collect()
 }
 
 /// Every compared pair's median disagreement under the anchor scheme: a pair's
 /// own comparisons (to the centroid and the two anchors) are visited one after
-/// the other, so their median is taken on the way; an anchor's list also holds
-/// every other pair's distance to it, and its median is taken at the end.
+/// the other, so their median is taken as soon as the next pair begins; an
+/// anchor's list also holds every other pair's distance to it, and its median
+/// is taken at the end.
 fn anchor_medians(comparisons: &Comparisons<'_>) -> Vec<(usize, f64)> {
+    let anchors = comparisons.anchors;
+    // Each anchor's differences (the second list stays empty when both anchors
+    // are the same pair).
+    let mut anchor_lists: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
+    let list_of = |index: usize| anchors.iter().position(|&a| a == index);
     let mut medians = Vec::new();
-    // The anchors (at most two) and every difference they are an end of.
-    let mut anchors: Vec<(usize, Vec<f64>)> = Vec::with_capacity(2);
-    let mut received = |anchor: usize, difference: f64| match anchors
-        .iter_mut()
-        .find(|(index, _)| *index == anchor)
+    let mut finish = |index: usize, own: &mut [f64], lists: &mut [Vec<f64>; 2]| match list_of(index)
     {
-        Some((_, values)) => values.push(difference),
-        None => anchors.push((anchor, vec![difference])),
+        Some(list) => lists[list].extend_from_slice(own),
+        None => medians.extend(upper_median_in_place(own).map(|m| (index, m))),
     };
     // The pair being visited and its own differences (at most three).
     let mut current: Option<(usize, [f64; 3], usize)> = None;
-    let mut own_differences = Vec::new();
     comparisons.for_each(|first, second, source, target| {
         let difference = (source - target).abs();
-        if let Some(anchor) = second {
-            received(anchor, difference);
+        if let Some(list) = second.and_then(list_of) {
+            anchor_lists[list].push(difference);
         }
         match current.as_mut() {
-            Some((index, values, count)) if *index == first && *count < 3 => {
-                values[*count] = difference;
+            Some((index, own, count)) if *index == first && *count < 3 => {
+                own[*count] = difference;
                 *count += 1;
             }
             _ => {
-                if let Some(done) = current.take() {
-                    own_differences.push(done);
+                if let Some((index, mut own, count)) = current.take() {
+                    finish(index, &mut own[..count], &mut anchor_lists);
                 }
                 current = Some((first, [difference, 0.0, 0.0], 1));
             }
         }
     });
-    own_differences.extend(current);
-    let anchor_indices: Vec<usize> = anchors.iter().map(|(index, _)| *index).collect();
-    for (index, values, count) in own_differences {
-        if anchor_indices.contains(&index) {
-            if let Some((_, list)) = anchors.iter_mut().find(|(a, _)| *a == index) {
-                list.extend_from_slice(&values[..count]);
-            }
-        } else {
-            let mut values = values;
-            medians.push((index, upper_median(&mut values[..count])));
-        }
+    if let Some((index, mut own, count)) = current {
+        finish(index, &mut own[..count], &mut anchor_lists);
     }
-    for (index, mut values) in anchors {
-        medians.push((index, upper_median(&mut values)));
+    for (&index, list) in anchors.iter().zip(&mut anchor_lists) {
+        medians.extend(upper_median_in_place(list).map(|m| (index, m)));
     }
     medians
-}
-
-/// The upper median (the element at index `len / 2` in sorted order) of a
-/// non-empty slice, which it may reorder. Above the anchors' long segments most
-/// segments hold the three distances of one pair, whose median is taken without
-/// the selection algorithm's setup (which cost more than the rest of the search).
-fn upper_median(values: &mut [f64]) -> f64 {
-    match *values {
-        [only] => only,
-        [a, b] => a.max(b),
-        [a, b, c] => a.min(b).max(a.max(b).min(c)),
-        _ => {
-            let middle = values.len() / 2;
-            *values.select_nth_unstable_by(middle, f64::total_cmp).1
-        }
-    }
 }

@@ -416,15 +416,10 @@ impl Diagnostics {
             }
         }
         let pairs = problem.pairs();
-        let weights: Vec<f64> = (0..pairs.len())
-            .map(|i| {
-                if far.iter().any(|f| f.pairs.contains(&i)) {
-                    0.0
-                } else {
-                    problem.weight(i)
-                }
-            })
-            .collect();
+        let mut weights: Vec<f64> = (0..pairs.len()).map(|i| problem.weight(i)).collect();
+        for &blunder in far.iter().flat_map(|f| &f.pairs) {
+            weights[blunder] = 0.0;
+        }
         let (core_source, core_target) =
             geometries(&PairMoments::accumulate(pairs, Some(&weights)));
         if core_source.degeneracy().is_some() || core_target.degeneracy().is_some() {

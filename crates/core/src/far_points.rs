@@ -26,8 +26,10 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::Frame;
-use crate::math::{Point3, Vector3};
+use crate::geometry::coordinate_median;
+use crate::math::Point3;
 use crate::problem::Problem;
+use crate::stats::upper_median_in_place;
 
 /// A point further than this many median distances from the median point is
 /// *far* (a median distance is the typical distance of a point from the middle
@@ -106,39 +108,24 @@ impl FarPoints {
 /// or the median distance is zero.
 fn distance_ratios(problem: &Problem<'_>, frame: Frame) -> Option<Vec<(usize, f64)>> {
     let pairs = problem.pairs();
-    let counted: Vec<usize> = (0..pairs.len())
+    let (counted, points): (Vec<usize>, Vec<Point3>) = (0..pairs.len())
         .filter(|&i| problem.weight(i) > 0.0)
-        .collect();
-    if counted.is_empty() {
-        return None;
-    }
-    let point = |i: usize| match frame {
-        Frame::Source => pairs[i].source,
-        Frame::Target => pairs[i].target,
-    };
-    let mut scratch: Vec<f64> = Vec::with_capacity(counted.len());
-    let mut median_of = |values: &mut dyn Iterator<Item = f64>| {
-        scratch.clear();
-        scratch.extend(values);
-        let middle = scratch.len() / 2;
-        *scratch.select_nth_unstable_by(middle, f64::total_cmp).1
-    };
-    let centre = Point3::from(Vector3::from_fn(|axis, _| {
-        median_of(&mut counted.iter().map(|&i| point(i)[axis]))
-    }));
-    let distances: Vec<f64> = counted
-        .iter()
-        .map(|&i| (point(i) - centre).norm())
-        .collect();
-    let median_distance = median_of(&mut distances.iter().copied());
+        .map(|i| match frame {
+            Frame::Source => (i, pairs[i].source),
+            Frame::Target => (i, pairs[i].target),
+        })
+        .unzip();
+    let centre = coordinate_median(&points)?;
+    let distances: Vec<f64> = points.iter().map(|p| (p - centre).norm()).collect();
+    let median_distance = upper_median_in_place(&mut distances.clone())?;
     if median_distance.is_nan() || median_distance <= 0.0 {
         return None;
     }
     Some(
         counted
-            .iter()
-            .zip(&distances)
-            .map(|(&i, &distance)| (i, distance / median_distance))
+            .into_iter()
+            .zip(distances)
+            .map(|(i, distance)| (i, distance / median_distance))
             .collect(),
     )
 }

@@ -132,6 +132,32 @@ impl PointSetGeometry {
     }
 }
 
+/// The coordinate-wise upper median of `points` (each axis by
+/// [`upper_median_in_place`](crate::stats::upper_median_in_place)), `None` when
+/// there is none: a point inside the range of the others that fewer than half of
+/// them, lying anywhere, cannot move out of it — the reference for sums that must
+/// keep their digits, and the middle of a set for telling its far points.
+///
+/// ```
+/// use framereg_core::{Point3, geometry::coordinate_median};
+/// let points = [
+///     Point3::new(0.0, 5.0, 1.0),
+///     Point3::new(1.0, 6.0, 2.0),
+///     Point3::new(1e9, -3.0, 3.0), // a blunder
+/// ];
+/// assert_eq!(coordinate_median(&points), Some(Point3::new(1.0, 5.0, 2.0)));
+/// assert_eq!(coordinate_median(&[]), None);
+/// ```
+pub fn coordinate_median(points: &[Point3]) -> Option<Point3> {
+    let mut values = Vec::with_capacity(points.len());
+    let mut median_of = |axis: usize| {
+        values.clear();
+        values.extend(points.iter().map(|point| point[axis]));
+        crate::stats::upper_median_in_place(&mut values)
+    };
+    Some(Point3::new(median_of(0)?, median_of(1)?, median_of(2)?))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -35,6 +35,16 @@ fn spread_points() -> Vec<[f64; 3]> {
     ]
 }
 
+/// The strict and the robust prefit of the same unweighted pairs.
+fn both_prefits(pairs: &[PointPair]) -> [Result<Diagnostics, RegistrationError>; 2] {
+    let problem = Problem::new(pairs);
+    let moments = PairMoments::accumulate(pairs, None);
+    [
+        Diagnostics::prefit(&problem, &moments, ScaleModel::Rigid),
+        Diagnostics::prefit_robust(&problem, &moments, ScaleModel::Rigid),
+    ]
+}
+
 fn prefit(pairs: &[PointPair]) -> Result<Diagnostics, RegistrationError> {
     let problem = Problem::new(pairs);
     problem.validate(3)?;
@@ -379,12 +389,7 @@ fn a_far_point_is_named_and_a_real_line_stays_collinear() {
     let mut line: Vec<[f64; 3]> = (0..8).map(|i| [10.0 * i as f64, 0.0, 0.0]).collect();
     line.push([1e9, 0.0, 0.0]);
     let pairs = pairs_for(&line);
-    let problem = Problem::new(&pairs);
-    let moments = PairMoments::accumulate(&pairs, None);
-    for result in [
-        Diagnostics::prefit(&problem, &moments, ScaleModel::Rigid),
-        Diagnostics::prefit_robust(&problem, &moments, ScaleModel::Rigid),
-    ] {
+    for result in both_prefits(&pairs) {
         assert!(
             matches!(
                 result,
@@ -466,12 +471,7 @@ fn only_a_point_far_in_one_frame_is_a_blunder_and_the_frame_it_cannot_explain_is
         .iter()
         .map(|&p| PointPair::from_arrays(p, p))
         .collect();
-    let problem = Problem::new(&pairs);
-    let moments = PairMoments::accumulate(&pairs, None);
-    for result in [
-        Diagnostics::prefit(&problem, &moments, ScaleModel::Rigid),
-        Diagnostics::prefit_robust(&problem, &moments, ScaleModel::Rigid),
-    ] {
+    for result in both_prefits(&pairs) {
         assert!(
             matches!(result, Err(RegistrationError::Degenerate { .. })),
             "{result:?}"
@@ -486,12 +486,7 @@ fn only_a_point_far_in_one_frame_is_a_blunder_and_the_frame_it_cannot_explain_is
         })
         .collect();
     pairs[5].source.x = 1e9;
-    let problem = Problem::new(&pairs);
-    let moments = PairMoments::accumulate(&pairs, None);
-    for result in [
-        Diagnostics::prefit(&problem, &moments, ScaleModel::Rigid),
-        Diagnostics::prefit_robust(&problem, &moments, ScaleModel::Rigid),
-    ] {
+    for result in both_prefits(&pairs) {
         assert!(
             matches!(
                 result,

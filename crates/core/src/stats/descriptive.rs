@@ -168,6 +168,36 @@ pub fn median(data: &[f64]) -> Result<f64, StatsError> {
     Ok(median_sorted(&sorted_copy(data)))
 }
 
+/// The upper median of `values` — the element at index `len / 2` in sorted
+/// order, the upper of the two middle ones for an even count — by selection in
+/// O(n), reordering `values`; `None` when empty. Unlike [`median`] it does not
+/// average the middle two, so it is always one of the values (what a robust
+/// reference point or a "typical distance" wants), and it neither copies nor
+/// checks: NaN sorts by [`f64::total_cmp`]. One, two or three values (a pair's
+/// own distances in the rigid-consistency check) skip the selection's setup.
+///
+/// # Example
+///
+/// ```
+/// use framereg_core::stats::upper_median_in_place;
+///
+/// assert_eq!(upper_median_in_place(&mut [3.0, 1.0, 2.0]), Some(2.0));
+/// assert_eq!(upper_median_in_place(&mut [4.0, 1.0, 3.0, 2.0]), Some(3.0));
+/// assert_eq!(upper_median_in_place(&mut []), None);
+/// ```
+pub fn upper_median_in_place(values: &mut [f64]) -> Option<f64> {
+    match *values {
+        [] => None,
+        [only] => Some(only),
+        [a, b] => Some(a.max(b)),
+        [a, b, c] => Some(a.min(b).max(a.max(b).min(c))),
+        _ => {
+            let middle = values.len() / 2;
+            Some(*values.select_nth_unstable_by(middle, f64::total_cmp).1)
+        }
+    }
+}
+
 /// Median of sorted, non-empty data, as `np.median`: `(a + b) / 2` for the
 /// two middle values (halved first if the sum would overflow).
 fn median_sorted(sorted: &[f64]) -> f64 {

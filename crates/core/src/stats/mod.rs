@@ -80,7 +80,7 @@ mod pomeranz;
 mod smirnov;
 
 pub use correlation::{pearson, ranks, spearman};
-pub use descriptive::{Summary, median, percentile};
+pub use descriptive::{Summary, median, percentile, upper_median_in_place};
 pub use kolmogorov::kstwo_sf;
 pub use ks::{Alternative, KS_MAX_AUTO_N, KsMode, KsResult, ks_2samp};
 pub use smirnov::smirnov_sf;

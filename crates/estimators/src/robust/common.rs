@@ -1,6 +1,7 @@
 //! Pieces every robust method shares: parameter checks, the weighted refit, subsets
 //! by mask, and the motion between two estimates.
 
+use framereg_core::geometry::coordinate_median;
 use framereg_core::{Isometry3, Matrix3, Point3, PointPair, RegistrationError, Vector3};
 
 use crate::kabsch::{RigidFit, fit_cross_moments, kabsch_into};
@@ -215,33 +216,16 @@ impl CentredPairs {
 /// group of `benches/robust.rs`. An evenly spaced sample of 65 pairs was
 /// cheaper, but a blunder on every tenth row of 650 would have been all of it.)
 pub(crate) fn median_references(pairs: &[PointPair], weights: Option<&[f64]>) -> (Point3, Point3) {
-    let counted: Vec<&PointPair> = pairs
+    let (sources, targets): (Vec<Point3>, Vec<Point3>) = pairs
         .iter()
         .enumerate()
         .filter(|&(i, _)| base_weight(weights, i) > 0.0)
-        .map(|(_, pair)| pair)
-        .collect();
-    if counted.is_empty() {
-        return (Point3::origin(), Point3::origin());
+        .map(|(_, pair)| (pair.source, pair.target))
+        .unzip();
+    match (coordinate_median(&sources), coordinate_median(&targets)) {
+        (Some(source), Some(target)) => (source, target),
+        _ => (Point3::origin(), Point3::origin()),
     }
-    let mut values = Vec::with_capacity(counted.len());
-    let mut median = |coordinate: &dyn Fn(&PointPair) -> f64| {
-        values.clear();
-        values.extend(counted.iter().map(|pair| coordinate(pair)));
-        let middle = values.len() / 2;
-        *values.select_nth_unstable_by(middle, f64::total_cmp).1
-    };
-    let source = Point3::new(
-        median(&|p| p.source.x),
-        median(&|p| p.source.y),
-        median(&|p| p.source.z),
-    );
-    let target = Point3::new(
-        median(&|p| p.target.x),
-        median(&|p| p.target.y),
-        median(&|p| p.target.z),
-    );
-    (source, target)
 }
 
 /// Adds one pair (offsets `d`, `e`, weight `w`) to lane `lane` of the 17 sums of
