@@ -221,9 +221,10 @@ pub fn fit_moments(moments: &PairMoments) -> RigidFit {
 // took 239 instead of 224 ns.
 #[inline(always)]
 pub fn fit_cross_moments(moments: &CrossMoments) -> RigidFit {
-    let (source_centroid, target_centroid, cross_covariance) = moments.centred();
+    let (source_centroid, target_centroid, weighted_cross_covariance, inverse_weight) =
+        moments.centred();
     rigid_fit(
-        best_rotation(&cross_covariance),
+        best_rotation(&weighted_cross_covariance).with_singular_values_scaled(inverse_weight),
         source_centroid,
         target_centroid,
         moments.weight_sum,
@@ -286,6 +287,7 @@ pub fn kabsch_into_with(
 }
 
 /// Assembles the fit: `t = c_q − R c_p`.
+#[inline(always)]
 fn rigid_fit(
     rotation: RotationFit,
     source_centroid: Point3,

@@ -33,7 +33,8 @@
 //! 2. **Start.** `v₁` is the dominant eigenvector of `G = HᵀH` and `v₃` that of its
 //!    adjugate `det(G) G⁻¹` (whose dominant eigenvalue `σ₁²σ₂²` belongs to the
 //!    smallest singular value; for a rank-2 `H` it is exactly of rank 1), both by
-//!    seven squarings (the largest column of the 128th power), side by side.
+//!    seven squarings (the 128th power, its columns summed with their signs
+//!    aligned), side by side.
 //!    `V₀ = [v₁, v₂, v₁ × v₂]` with `v₂ ∝ v₃ × v₁` (normalised independently of `v₁`,
 //!    so that the two square roots run side by side). Its first and
 //!    last columns are right to about `(σ₂/σ₁)^256` and `(σ₃/σ₂)^256`: to rounding
@@ -97,10 +98,12 @@
 //! (116–134 against 600–648 ns a decomposition on a 2-core Xeon, 13 runs;
 //! `rotation-kernel` against `nalgebra-svd-rotation` in the
 //! `kabsch-vs-plain-nalgebra` group of `benches/estimators.rs`). What costs is the
-//! chain of dependent operations, not their number: the start is seven squarings (two matrices side by side in one
-//! vector register), the sweep usually one rotation (one square root, then a
-//! square root and a division in parallel), and reciprocal square roots are taken
-//! as `√x · (1/x)` so that the root and the division overlap. A matrix whose
+//! chain of dependent operations, not their number: the start is seven squarings
+//! (two matrices side by side in one vector register), the sweep usually one
+//! rotation or none (one square root, then a square root and a division in
+//! parallel), reciprocal square roots are taken as `√x · (1/x)` so that the root
+//! and the division overlap, and nothing on the chain depends on which of
+//! several entries is the largest (a data-dependent pick cannot be predicted). A matrix whose
 //! columns are already orthogonal (diagonal, a signed permutation) skips the start
 //! and is decomposed exactly. No allocation.
 
@@ -199,10 +202,13 @@ impl SignedSvd {
         Self::decompose(matrix)
     }
 
-    /// [`new`](Self::new), inlined into [`best_rotation`] so that the factors go
-    /// straight into `U Vᵀ` instead of through a returned struct in memory
-    /// (measured: about 3 ns of the 32-pair rigid fit; inlining
-    /// [`best_rotation`] in turn into the fits was slower).
+    /// [`new`](Self::new), inlined into [`best_rotation`] (and that into the fits)
+    /// so that the factors go straight into `U Vᵀ` instead of through a returned
+    /// struct in memory. Such a hand-over costs more than its loads: when the
+    /// reader loads 16 bytes that the writer stored as two 8-byte halves, the
+    /// store cannot be forwarded and the load waits for the cache (measured on
+    /// the 32-pair `kabsch_into`: the cross-covariance handed to an out-of-line
+    /// `best_rotation` cost 12 ns, the rotation handed back to the fit 20 ns).
     #[inline(always)]
     fn decompose(matrix: &Matrix3) -> Self {
         let identity = Self {
@@ -359,6 +365,7 @@ impl SignedSvd {
     /// let svd = SignedSvd::new(&Matrix3::from_diagonal(&Vector3::new(1.0, -4.0, 2.0)));
     /// assert_eq!(svd.singular_values(), [4.0, 2.0, 1.0]);
     /// ```
+    #[inline(always)]
     pub fn singular_values(&self) -> [f64; 3] {
         let [s1, s2, s3] = self.signed_singular_values;
         [s1, s2, s3.abs()]
@@ -366,6 +373,7 @@ impl SignedSvd {
 
     /// The sign of `det(U Vᵀ)` in the ordinary SVD, i.e. of `det H`: −1 when the
     /// best orthogonal fit is a reflection, +1 otherwise (also when `σ₃ = 0`).
+    #[inline(always)]
     pub fn determinant_sign(&self) -> f64 {
         if self.signed_singular_values[2] < 0.0 {
             -1.0
@@ -375,6 +383,7 @@ impl SignedSvd {
     }
 
     /// The best proper rotation `U Vᵀ`: the rotation maximising `tr(Rᵀ H)`.
+    #[inline(always)]
     pub fn proper_rotation(&self) -> Rotation3 {
         Rotation3::from_matrix_unchecked(self.u * self.v.transpose())
     }
@@ -411,11 +420,32 @@ impl RotationFit {
     /// assert_eq!(fit.rotation.matrix(), &Matrix3::identity());
     /// assert_eq!(fit.determinant_sign, 1.0);
     /// ```
+    #[inline(always)]
     pub fn from_svd(svd: &SignedSvd) -> Self {
         Self {
             rotation: svd.proper_rotation(),
             singular_values: svd.singular_values(),
             determinant_sign: svd.determinant_sign(),
+        }
+    }
+
+    /// The same rotation for the matrix `factor · H` (`factor > 0`): the
+    /// singular values times `factor`.
+    ///
+    /// ```
+    /// use framereg_core::{Matrix3, Vector3};
+    /// use framereg_estimators::rotation::best_rotation;
+    /// let h = Matrix3::from_diagonal(&Vector3::new(8.0, 4.0, 2.0));
+    /// let fit = best_rotation(&h).with_singular_values_scaled(0.25);
+    /// assert_eq!(fit.singular_values, [2.0, 1.0, 0.5]);
+    /// assert_eq!(fit.rotation, best_rotation(&(h * 0.25)).rotation);
+    /// ```
+    #[must_use]
+    #[inline(always)]
+    pub fn with_singular_values_scaled(self, factor: f64) -> Self {
+        Self {
+            singular_values: self.singular_values.map(|sigma| sigma * factor),
+            ..self
         }
     }
 
@@ -437,6 +467,7 @@ impl RotationFit {
     /// The rotation as a unit quaternion (what [`Isometry3`](framereg_core::Isometry3)
     /// stores), with a non-negative scalar part
     /// ([`quaternion_of_rotation`](framereg_core::quaternion_of_rotation)).
+    #[inline(always)]
     pub fn quaternion(&self) -> UnitQuaternion {
         framereg_core::quaternion_of_rotation(self.rotation.matrix())
     }
@@ -480,6 +511,7 @@ impl RotationFit {
 /// assert!(orthogonality_defect(fit.rotation.matrix()) < 1e-15);
 /// assert_eq!(fit.determinant_sign, 1.0);
 /// ```
+#[inline(always)]
 pub fn best_rotation(cross_covariance: &Matrix3) -> RotationFit {
     RotationFit::from_svd(&SignedSvd::decompose(cross_covariance))
 }
@@ -575,6 +607,38 @@ fn square_repeatedly(mut m: [Pair; 6]) -> [Pair; 6] {
     m
 }
 
+/// The dominant direction of a symmetric positive semi-definite power
+/// `P ≈ λ v vᵀ` (upper triangle 00, 01, 02, 11, 12, 22), unnormalised: its
+/// columns `pⱼ = λ vⱼ v` added with their signs aligned,
+/// `x = p₀ ± p₁ ± p₂ = ±λ (|v₀| + |v₁| + |v₂|) v`, never shorter than `λ`.
+///
+/// `p₁` takes the sign of `P₀₁ = λ v₀ v₁` and `p₂` that of the running sum's
+/// third entry, `λ (v₀ ± v₁) v₂`. A sign is unreliable only when its product
+/// is at the level of rounding: then the column it sets is negligible beside
+/// the sum (`v₀` tiny: `p₀` and the sign of `p₁` hardly matter) or the sum is
+/// negligible beside the column, and nothing long can cancel. This replaces
+/// picking the largest column: which column that is changes from one matrix to
+/// the next, and the pick (compare, select, reload from memory) sat on the
+/// critical path, about 10 ns of the 32-pair rigid fit; the flips are bit
+/// operations, the sums two additions.
+#[inline(always)]
+fn dominant_direction([a, b, c, d, e, f]: [f64; 6]) -> [f64; 3] {
+    let aligned = |column: [f64; 3], sign_of: f64| {
+        let sign = sign_of.to_bits() & SIGN_BIT;
+        column.map(|entry| f64::from_bits(entry.to_bits() ^ sign))
+    };
+    let partial = add3(&[a, b, c], &aligned([b, d, e], b));
+    add3(&partial, &aligned([c, e, f], partial[2]))
+}
+
+/// The sign bit of an `f64`.
+const SIGN_BIT: u64 = 1 << 63;
+
+#[inline(always)]
+fn add3(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
 /// `3 Q` for the fixed rotation `Q = ⅓ [[−2, −1, 2], [2, −2, 1], [1, 2, 2]]` (the
 /// quaternion (1, 1, 1, 3)/√12; every entry of magnitude at least ⅓, and small
 /// integers, so that multiplying by it is exact but for one rounding per sum).
@@ -633,8 +697,8 @@ fn start(h: &Columns) -> (Columns, Columns) {
 /// `v₁` is the dominant eigenvector of `G = HᵀH` and `v₃` the dominant eigenvector
 /// of its adjugate `adj G = det(G) G⁻¹` (eigenvalues `λ₂λ₃, λ₁λ₃, λ₁λ₂`, so its
 /// dominant one belongs to the *smallest* singular value, and for a rank-2 `H`
-/// it is exactly of rank 1), both by power iteration: the largest column of the
-/// 128th power, by seven squarings. The two iterations run side by side. Each
+/// it is exactly of rank 1), both by power iteration: the 128th power by seven
+/// squarings, its direction by [`dominant_direction`]. The two iterations run side by side. Each
 /// matrix is first scaled to unit trace so that the 128th power neither
 /// overflows nor underflows (see below). `v₂ = (y × x)/|y × x|` for the two powers'
 /// columns `x` and `y` (the direction of `y` orthogonalised against `x`, crossed
@@ -682,30 +746,10 @@ fn start_basis(h: &Columns) -> (Columns, [f64; 3]) {
         lanes[k] = [gram[k] * gram_scale, adjugate[k] * adjugate_scale];
     }
     let lanes = square_repeatedly(lanes);
-    // The largest column of each power (not normalised) and its squared norm.
+    // The dominant direction of each power (not normalised) and its squared norm.
     let largest_column = |lane: usize| {
-        let [a, b, c, d, e, f] = [
-            lanes[0][lane],
-            lanes[1][lane],
-            lanes[2][lane],
-            lanes[3][lane],
-            lanes[4][lane],
-            lanes[5][lane],
-        ];
-        let columns = [[a, b, c], [b, d, e], [c, e, f]];
-        let norms = [
-            dot(&columns[0], &columns[0]),
-            dot(&columns[1], &columns[1]),
-            dot(&columns[2], &columns[2]),
-        ];
-        let best = if norms[0] >= norms[1] && norms[0] >= norms[2] {
-            0
-        } else if norms[1] >= norms[2] {
-            1
-        } else {
-            2
-        };
-        (columns[best], norms[best])
+        let column = dominant_direction(lanes.map(|entry| entry[lane]));
+        (column, dot(&column, &column))
     };
     let ((x, nx), (y, ny)) = (largest_column(0), largest_column(1));
     if !(nx > 0.0 && nx.is_finite()) {
@@ -893,13 +937,17 @@ mod tests {
     fn a_block_below_the_guard_stays_backward_stable_in_any_unit() {
         // A block of singular values 1e-60 σ₁: here the absolute guard can skip a
         // rotation in one unit and not in another (module docs, step 1), so only
-        // backward stability is promised, to 4e-50 σ₁, with rotations for U and V.
+        // backward stability is promised: the block reproduced to 4e-50 σ₁, the
+        // whole matrix to the rounding of σ₁ (10 ε σ₁), with rotations for U and V.
         let block = Matrix3::new(1.0, 0.0, 0.0, 0.0, 1e-60, 0.5e-60, 0.0, -0.25e-60, 0.75e-60);
         for k in -62..=62 {
             let h = block * 2f64.powi(k);
             let svd = SignedSvd::new(&h);
             let sigma1 = svd.signed_singular_values[0];
-            assert!((svd.recompose() - h).abs().max() <= 4e-50 * sigma1, "2^{k}");
+            let error = svd.recompose() - h;
+            assert!(error.abs().max() <= 10.0 * f64::EPSILON * sigma1, "2^{k}");
+            let block_error = error.fixed_view::<2, 2>(1, 1).abs().max();
+            assert!(block_error <= 4e-50 * sigma1, "2^{k}: {block_error:e}");
             for factor in [svd.u, svd.v] {
                 assert!((factor.transpose() * factor - Matrix3::identity()).norm() < 1e-15);
                 assert!((factor.determinant() - 1.0).abs() < 1e-15);

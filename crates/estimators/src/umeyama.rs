@@ -224,9 +224,10 @@ pub fn fit_moments(moments: &PairMoments) -> SimilarityFit {
 // from 224 to 239 ns when the compiler once left it out of line, behind a memcpy).
 #[inline(always)]
 pub fn fit_cross_moments(moments: &CrossMoments) -> SimilarityFit {
-    let (source_centroid, target_centroid, cross_covariance) = moments.centred();
+    let (source_centroid, target_centroid, weighted_cross_covariance, inverse_weight) =
+        moments.centred();
     similarity_fit(
-        best_rotation(&cross_covariance),
+        best_rotation(&weighted_cross_covariance).with_singular_values_scaled(inverse_weight),
         moments.source_variance_sum(),
         source_centroid,
         target_centroid,

@@ -214,16 +214,31 @@ impl CrossMoments {
         self.sum_target_source - self.sum_target * mean_source.transpose()
     }
 
-    /// The two centroids and the cross-covariance with one division (what the fits
-    /// read).
-    pub(crate) fn centred(&self) -> (Point3, Point3, Matrix3) {
+    /// What the fits read: the two centroids, `|W| H` (the cross-covariance
+    /// times the magnitude of the total weight,
+    /// `±(W Σ w e dᵀ − (Σ w e)(Σ w d)ᵀ)`) and `1 / |W|`.
+    ///
+    /// `|W| H` has the rotation of `H` and `|W|` times its singular values, and
+    /// needs no division: the one division, for the centroids, then runs beside
+    /// the rotation kernel instead of before it. It is as accurate as `H`
+    /// itself: the same cancellation, with one rounding of `W Σ w e dᵀ` in place
+    /// of one of `Σ w d / W` (and none when `W` is a power of two, as for 32
+    /// unweighted pairs). (`W < 0` comes only from unvalidated negative weights;
+    /// it still gives the `H` of the formula, as before.)
+    #[inline(always)]
+    pub(crate) fn centred(&self) -> (Point3, Point3, Matrix3, f64) {
         let inverse_weight = 1.0 / self.weight_sum;
-        let mean_source = self.sum_source * inverse_weight;
-        let mean_target = self.sum_target * inverse_weight;
+        let scaled_cross_covariance = self.sum_target_source * self.weight_sum
+            - self.sum_target * self.sum_source.transpose();
         (
-            self.source_reference + mean_source,
-            self.target_reference + mean_target,
-            self.sum_target_source - self.sum_target * mean_source.transpose(),
+            self.source_reference + self.sum_source * inverse_weight,
+            self.target_reference + self.sum_target * inverse_weight,
+            if self.weight_sum < 0.0 {
+                -scaled_cross_covariance
+            } else {
+                scaled_cross_covariance
+            },
+            inverse_weight.abs(),
         )
     }
 
@@ -428,6 +443,7 @@ impl BlockSums for CrossSums {
 struct RigidSums(CrossSums);
 
 impl BlockSums for RigidSums {
+    #[inline(always)]
     fn block(pairs: &[PointPair], weights: Option<&[f64]>, pass: &Pass) -> Self {
         Self(
             pass.inner_loop
@@ -444,6 +460,7 @@ impl BlockSums for RigidSums {
 
 /// The cross moments of `pairs` without the squared source norm (left at 0), for
 /// the rigid hot path.
+#[inline(always)]
 pub(crate) fn accumulate_rigid_moments(
     pairs: &[PointPair],
     weights: Option<&[f64]>,
