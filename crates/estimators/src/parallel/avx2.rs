@@ -74,7 +74,7 @@ struct Block<'a, const WEIGHTED: bool, const NORM: bool, const SCATTER: bool> {
     simd: V3,
     pairs: &'a [PointPair],
     weights: &'a [f64],
-    pass: &'a Pass,
+    pass: &'a Pass<'a>,
 }
 
 impl<const WEIGHTED: bool, const NORM: bool, const SCATTER: bool> NullaryFnOnce

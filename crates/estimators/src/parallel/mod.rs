@@ -287,35 +287,47 @@ fn one_pass<S: BlockSums>(
     weights: Option<&[f64]>,
     parallelism: Parallelism,
 ) -> (S, Point3, Point3) {
-    let (source_reference, target_reference) = default_references(pairs, weights);
-    let pass = Pass::new(source_reference, target_reference);
+    let pass = Pass::new(default_reference_pair(pairs, weights));
     let sums = reduce(pairs, weights, &pass, parallelism.splits(pairs.len()));
-    (sums, source_reference, target_reference)
+    (sums, pass.references.source, pass.references.target)
 }
 
 /// What every block of one pass shares: the reference points (as a pair) and the
 /// inner loop, chosen once for the pass.
-struct Pass {
-    references: PointPair,
+///
+/// The references are borrowed from the input, not copied: the inner loop reads
+/// them as one 32-byte and one 16-byte load, which a copy just written as 16- and
+/// 8-byte pieces cannot serve (a load that spans two stores waits for them to
+/// reach the cache), and every product of the loop waits on them (measured: the
+/// 32-pair `kabsch_into` took 205 instead of 188 ns, and a 4-pair pass 31
+/// instead of 17 ns).
+struct Pass<'a> {
+    references: &'a PointPair,
     inner_loop: InnerLoop,
 }
 
-impl Pass {
+impl<'a> Pass<'a> {
     #[inline(always)]
-    fn new(source: Point3, target: Point3) -> Self {
+    fn new(references: &'a PointPair) -> Self {
         Self {
-            references: PointPair::new(source, target),
+            references,
             inner_loop: InnerLoop::detect(),
         }
     }
 }
 
+/// The pair at the origin, the reference of an empty input.
+static ORIGIN_PAIR: PointPair = PointPair {
+    source: Point3::new(0.0, 0.0, 0.0),
+    target: Point3::new(0.0, 0.0, 0.0),
+};
+
 /// The reference points [`PairMoments::accumulate`] uses
-/// ([`PairMoments::default_references`]): the first pair of positive weight, the
-/// first pair when unweighted or when no weight is positive, the origin when there
-/// is no pair. (Its own copy, so that it inlines.)
+/// ([`PairMoments::default_references`]), as the pair they come from: the first
+/// pair of positive weight, the first pair when unweighted or when no weight is
+/// positive, the origin when there is no pair. (Its own copy, so that it inlines.)
 #[inline(always)]
-fn default_references(pairs: &[PointPair], weights: Option<&[f64]>) -> (Point3, Point3) {
+fn default_reference_pair<'a>(pairs: &'a [PointPair], weights: Option<&[f64]>) -> &'a PointPair {
     let first_counted = match weights {
         // Nearly always the first weight: one comparison.
         Some(weights) => weights.iter().position(|&w| w > 0.0).unwrap_or(0),
@@ -324,9 +336,7 @@ fn default_references(pairs: &[PointPair], weights: Option<&[f64]>) -> (Point3, 
     pairs
         .get(first_counted)
         .or(pairs.first())
-        .map_or((Point3::origin(), Point3::origin()), |p| {
-            (p.source, p.target)
-        })
+        .unwrap_or(&ORIGIN_PAIR)
 }
 
 /// Running sums that can be taken over a block and merged.
@@ -539,9 +549,8 @@ mod tests {
         pairs: &[PointPair],
         weights: Option<&[f64]>,
     ) -> S {
-        let (source, target) = default_references(pairs, weights);
         let pass = Pass {
-            references: PointPair::new(source, target),
+            references: default_reference_pair(pairs, weights),
             inner_loop,
         };
         reduce(pairs, weights, &pass, false)
@@ -610,7 +619,10 @@ mod tests {
                     "{count} pairs, spread {spread:e}, weighted: {}",
                     w.is_some()
                 );
-                let (s, t) = default_references(&pairs, w);
+                let PointPair {
+                    source: s,
+                    target: t,
+                } = *default_reference_pair(&pairs, w);
                 let full = |k| moment_bits(&sums_with::<FullSums>(k, &pairs, w).into_moments(s, t));
                 let cross =
                     |k| cross_bits(&sums_with::<CrossSums>(k, &pairs, w).into_moments(s, t));
