@@ -95,7 +95,7 @@
 //!
 //! # Speed
 //! About 5× faster than nalgebra's general `Matrix3::svd` with the determinant fix
-//! (116–134 against 600–648 ns a decomposition on a 2-core Xeon, 13 runs;
+//! (116–134 against 573–648 ns a decomposition on a 2-core Xeon, 19 runs;
 //! `rotation-kernel` against `nalgebra-svd-rotation` in the
 //! `kabsch-vs-plain-nalgebra` group of `benches/estimators.rs`). What costs is the
 //! chain of dependent operations, not their number: the start is seven squarings
