@@ -552,6 +552,37 @@ fn a_gross_blunder_is_named_by_least_squares_and_rejected_by_ransac() {
     assert!((f64_at(&value, "/target_from_source/translation/0") - 10.0).abs() < 1e-9);
 }
 
+/// A source blunder on one line and a target blunder on another: the error
+/// names both lines, not only the first.
+#[test]
+fn blunders_in_both_frames_are_both_named_with_their_lines() {
+    let mut text = format!("{HEADER}\n");
+    for corner in 0..8 {
+        let [x, y, z] = [corner & 1, (corner >> 1) & 1, corner >> 2].map(|b| 100 * b);
+        let source_z = if corner == 1 {
+            "2000000000".to_string()
+        } else {
+            z.to_string()
+        };
+        let target_x = if corner == 6 {
+            "1000000000".to_string()
+        } else {
+            (x + 10).to_string()
+        };
+        text.push_str(&format!("{x},{y},{source_z},{target_x},{y},{z}\n"));
+    }
+    let message = register_fails("far-blunders-both", &text, &[]);
+    assert_mentions(
+        &message,
+        &[
+            "line 3:",
+            "source point (columns src_x,src_y,src_z) of pair 1 (line 3)",
+            "so does the target point (columns dst_x,dst_y,dst_z) of pair 6 (line 8)",
+            "Check them",
+        ],
+    );
+}
+
 fn weighted(weights: [&str; 4]) -> String {
     let mut text = format!("{HEADER},weight\n");
     let rows = [

@@ -319,12 +319,26 @@ fn explain(error: &RegistrationError, input: &PairsFile, method: &str, min: usiz
             pair,
             count,
             ratio,
+            also,
         } => {
-            let (them, pairs) = if *count == 1 {
-                ("it", "pair")
+            let plural = |count: usize| if count == 1 { "pair" } else { "pairs" };
+            let them = if *count == 1 && also.is_none() {
+                "it"
             } else {
-                ("them", "pairs")
+                "them"
             };
+            let also = also.map_or_else(String::new, |also| {
+                format!(
+                    "; so does the {} point (columns {}) of {} ({:.3e} median distances, in \
+                     its frame only; {} such far {} there)",
+                    also.frame,
+                    frame_columns(also.frame),
+                    input.describe_pair(also.pair),
+                    also.ratio,
+                    also.count,
+                    plural(also.count)
+                )
+            });
             CliError::input(
                 input
                     .lines
@@ -333,13 +347,14 @@ fn explain(error: &RegistrationError, input: &PairsFile, method: &str, min: usiz
                 format!(
                     "cannot register: the {frame} point (columns {}) of {} lies {ratio:.3e} \
                      median distances from the middle of the set, in this frame only ({count} \
-                     such far {pairs}), so that the points look collinear to {method} although \
+                     such far {}){also}, so that the points look collinear to {method} although \
                      the others are not; a least-squares fit is decided by {them} and cannot \
                      determine the rotation. Check {them} (a mistyped coordinate or unit?), \
                      switch {them} off with weight 0, or let a robust method reject {them}: \
                      --method ransac",
                     frame_columns(*frame),
                     input.describe_pair(*pair),
+                    plural(*count),
                 ),
             )
         }

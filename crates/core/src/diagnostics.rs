@@ -16,7 +16,7 @@ use std::fmt;
 use serde::{Deserialize, Serialize};
 
 use crate::consistency::{CulpritSearch, DistanceDisagreement, RigidConsistency};
-use crate::error::{Frame, RegistrationError};
+use crate::error::{AlsoFar, Frame, RegistrationError};
 use crate::far_points::FarPoints;
 use crate::geometry::PointSetGeometry;
 use crate::moments::PairMoments;
@@ -387,7 +387,8 @@ impl Diagnostics {
     /// The degeneracy test of both frames (the source first). When every
     /// degenerate frame has blunders ([`FarPoints::find`]: far in that frame
     /// only) and both sets are fine without them, that is
-    /// [`RegistrationError::FarPoints`], or, tolerated, the blunders and the
+    /// [`RegistrationError::FarPoints`] (naming both frames' when both have
+    /// some), or, tolerated, the blunders and the
     /// geometries without them; otherwise the error of the first degenerate
     /// frame that no blunder explains (or of the first, if the sets are still
     /// degenerate without the blunders).
@@ -427,12 +428,18 @@ impl Diagnostics {
         }
         match policy {
             FarPointPolicy::Reject => {
-                let worst = &far[0];
+                let first = &far[0];
                 Err(RegistrationError::FarPoints {
-                    frame: worst.frame,
-                    pair: worst.farthest,
-                    count: worst.pairs.len(),
-                    ratio: worst.ratio,
+                    frame: first.frame,
+                    pair: first.farthest,
+                    count: first.pairs.len(),
+                    ratio: first.ratio,
+                    also: far.get(1).map(|second| AlsoFar {
+                        frame: second.frame,
+                        pair: second.farthest,
+                        count: second.pairs.len(),
+                        ratio: second.ratio,
+                    }),
                 })
             }
             FarPointPolicy::Tolerate => Ok(Some((far, core_source, core_target))),

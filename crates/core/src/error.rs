@@ -10,6 +10,48 @@ use serde::{Deserialize, Serialize};
 
 use crate::registration::Registration;
 
+/// The far points of the second frame in a [`RegistrationError::FarPoints`]
+/// whose first frame has some too.
+///
+/// ```
+/// use framereg_core::{AlsoFar, Frame, RegistrationError};
+/// let error = RegistrationError::FarPoints {
+///     frame: Frame::Source,
+///     pair: 2,
+///     count: 1,
+///     ratio: 3e5,
+///     also: Some(AlsoFar { frame: Frame::Target, pair: 7, count: 1, ratio: 2e6 }),
+/// };
+/// assert!(error.to_string().contains("so does the target point of pair 7"));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct AlsoFar {
+    /// The frame (the target).
+    pub frame: Frame,
+    /// The 0-based index of its farthest pair.
+    pub pair: usize,
+    /// How many pairs are far in that frame.
+    pub count: usize,
+    /// That pair's distance from the median point over the median distance.
+    pub ratio: f64,
+}
+
+/// The clause of the [`RegistrationError::FarPoints`] message that names the
+/// second frame's far points.
+fn also_far_text(also: &Option<AlsoFar>) -> String {
+    also.map_or_else(String::new, |also| {
+        format!(
+            "; so does the {} point of pair {} ({:.3e} median distances, in its frame only; {} \
+             such far {} there)",
+            also.frame,
+            also.pair,
+            also.ratio,
+            also.count,
+            if also.count == 1 { "pair" } else { "pairs" }
+        )
+    })
+}
+
 /// Which of the two frames of a [`PointPair`](crate::PointPair) a finding is about.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -167,14 +209,16 @@ pub enum RegistrationError {
     /// a warning instead.
     #[error(
         "the {frame} point of pair {pair} lies {ratio:.3e} median distances from the middle of \
-         the set, in this frame only ({count} such far {}): a least-squares fit is decided by \
+         the set, in this frame only ({count} such far {}){}: a least-squares fit is decided by \
          {them} and cannot determine the rotation; check {them}, switch {them} off with weight \
          0, or use a robust method (ransac)",
         if *.count == 1 { "pair" } else { "pairs" },
-        them = if *.count == 1 { "it" } else { "them" }
+        also_far_text(.also),
+        them = if *.count == 1 && .also.is_none() { "it" } else { "them" }
     )]
     FarPoints {
-        /// The frame whose points are far.
+        /// The frame whose points are far (the source, when both frames have
+        /// far points).
         frame: Frame,
         /// The 0-based index of the farthest pair.
         pair: usize,
@@ -183,6 +227,10 @@ pub enum RegistrationError {
         /// The farthest pair's distance from the median point over the median
         /// distance (above [`FAR_FACTOR`](crate::far_points::FAR_FACTOR)).
         ratio: f64,
+        /// The far points of the target frame, when the source has some too (a
+        /// blunder in each frame, on different pairs).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        also: Option<AlsoFar>,
     },
 
     /// The points are spread, but so little or so much that the squares of their

@@ -76,7 +76,7 @@ pub mod triangle;
 
 pub use consistency::{CulpritSearch, DistanceDisagreement, RigidConsistency};
 pub use diagnostics::{Diagnostics, ScaleModel, Warning};
-pub use error::{Degeneracy, Field, Frame, RegistrationError};
+pub use error::{AlsoFar, Degeneracy, Field, Frame, RegistrationError};
 pub use estimator::Estimator;
 pub use geometry::PointSetGeometry;
 pub use mapping::Mapping;

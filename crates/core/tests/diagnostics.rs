@@ -382,6 +382,7 @@ fn a_far_point_is_named_and_a_real_line_stays_collinear() {
             pair: 2,
             count: 1,
             ratio,
+            also: None,
         }) => assert!(ratio > 1e5, "{ratio:e}"),
         other => panic!("{other:?}"),
     }
@@ -402,6 +403,56 @@ fn a_far_point_is_named_and_a_real_line_stays_collinear() {
             "{result:?}"
         );
     }
+}
+
+/// A blunder in each frame, on different pairs (each alone would make its set
+/// look collinear): the strict error names both (it named the source's alone),
+/// and the robust prefit warns of both.
+#[test]
+fn blunders_in_both_frames_are_both_named() {
+    let mut points = spread_points();
+    points.push([100.0, 100.0, 100.0]);
+    points.push([-50.0, 40.0, 60.0]);
+    let mut pairs = pairs_for(&points);
+    pairs[1].source = Point3::new(2e8, -1e8, 3e8);
+    pairs[5].target = Point3::new(-4e8, 1e8, 2e8);
+    let [strict, robust] = both_prefits(&pairs);
+    match strict {
+        Err(RegistrationError::FarPoints {
+            frame: Frame::Source,
+            pair: 1,
+            count: 1,
+            ratio,
+            also: Some(also),
+        }) => {
+            assert!(ratio > 1e5, "{ratio:e}");
+            assert_eq!((also.frame, also.pair, also.count), (Frame::Target, 5, 1));
+            assert!(also.ratio > 1e5, "{also:?}");
+        }
+        other => panic!("{other:?}"),
+    }
+    let message = prefit(&pairs).unwrap_err().to_string();
+    assert!(message.contains("source point of pair 1"), "{message}");
+    assert!(
+        message.contains("so does the target point of pair"),
+        "{message}"
+    );
+    assert!(message.contains("of pair 5 ("), "{message}");
+    assert!(message.contains("1 such far pair there"), "{message}");
+    assert!(message.contains("check them"), "{message}");
+    let warnings = robust.unwrap().warnings;
+    let far: Vec<(Frame, usize)> = warnings
+        .iter()
+        .filter_map(|warning| match warning {
+            Warning::FarPoints { frame, count, .. } => Some((*frame, *count)),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(
+        far,
+        [(Frame::Source, 1), (Frame::Target, 1)],
+        "{warnings:?}"
+    );
 }
 
 /// The robust prefit goes on past far points, and judges its other warnings on

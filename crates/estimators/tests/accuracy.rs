@@ -364,6 +364,7 @@ fn a_gross_blunder_in_the_first_target_is_named_or_rejected() {
                         pair,
                         count: 1,
                         ratio,
+                        also: None,
                     }) => {
                         assert_eq!((pair, blamed), (blunder_at, frame), "{name}");
                         assert!(ratio > 1e5, "{name}: {ratio:e}");
