@@ -505,21 +505,32 @@ fn a_collinear_first_triple_names_its_pairs_and_the_way_out() {
     );
 }
 
+/// The eight corners of a cube of side 100 (pairs 0 to 7, lines 3 to 10 after
+/// the header and a comment), moved 10 along x, with each `(pair, column,
+/// text)` of `typos` written in place of that field (columns 0 to 5 in header
+/// order).
+fn cube_moved_along_x(typos: &[(usize, usize, &str)]) -> String {
+    let mut text = format!("{HEADER}\n# a cube of side 100, moved 10 along x\n");
+    for corner in 0..8 {
+        let [x, y, z] = [corner & 1, (corner >> 1) & 1, corner >> 2].map(|b| 100 * b);
+        let mut fields = [x, y, z, x + 10, y, z].map(|v| v.to_string());
+        for &(pair, column, typo) in typos {
+            if pair == corner {
+                fields[column] = typo.to_string();
+            }
+        }
+        text.push_str(&fields.join(","));
+        text.push('\n');
+    }
+    text
+}
+
 /// One target typed as 1e9 among points 100 mm apart: least squares names the
 /// pair, its line and the way out (it said "collinear"); ransac rejects it and
 /// says so.
 #[test]
 fn a_gross_blunder_is_named_by_least_squares_and_rejected_by_ransac() {
-    let mut text = format!("{HEADER}\n# a cube of side 100, moved 10 along x\n");
-    for corner in 0..8 {
-        let [x, y, z] = [corner & 1, (corner >> 1) & 1, corner >> 2].map(|b| 100 * b);
-        let target_x = if corner == 2 {
-            "1000000000".to_string()
-        } else {
-            (x + 10).to_string()
-        };
-        text.push_str(&format!("{x},{y},{z},{target_x},{y},{z}\n"));
-    }
+    let text = cube_moved_along_x(&[(2, 3, "1000000000")]);
     let message = register_fails("far-blunder", &text, &[]);
     assert_mentions(
         &message,
@@ -556,28 +567,14 @@ fn a_gross_blunder_is_named_by_least_squares_and_rejected_by_ransac() {
 /// names both lines, not only the first.
 #[test]
 fn blunders_in_both_frames_are_both_named_with_their_lines() {
-    let mut text = format!("{HEADER}\n");
-    for corner in 0..8 {
-        let [x, y, z] = [corner & 1, (corner >> 1) & 1, corner >> 2].map(|b| 100 * b);
-        let source_z = if corner == 1 {
-            "2000000000".to_string()
-        } else {
-            z.to_string()
-        };
-        let target_x = if corner == 6 {
-            "1000000000".to_string()
-        } else {
-            (x + 10).to_string()
-        };
-        text.push_str(&format!("{x},{y},{source_z},{target_x},{y},{z}\n"));
-    }
+    let text = cube_moved_along_x(&[(1, 2, "2000000000"), (6, 3, "1000000000")]);
     let message = register_fails("far-blunders-both", &text, &[]);
     assert_mentions(
         &message,
         &[
-            "line 3:",
-            "source point (columns src_x,src_y,src_z) of pair 1 (line 3)",
-            "so does the target point (columns dst_x,dst_y,dst_z) of pair 6 (line 8)",
+            "line 4:",
+            "source point (columns src_x,src_y,src_z) of pair 1 (line 4)",
+            "so does the target point (columns dst_x,dst_y,dst_z) of pair 6 (line 9)",
             "Check them",
         ],
     );
