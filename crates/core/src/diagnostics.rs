@@ -387,8 +387,8 @@ impl Diagnostics {
     /// The degeneracy test of both frames (the source first). When every
     /// degenerate frame has blunders ([`FarPoints::find`]: far in that frame
     /// only) and both sets are fine without them, that is
-    /// [`RegistrationError::FarPoints`] (naming both frames' when both have
-    /// some), or, tolerated, the blunders and the
+    /// [`RegistrationError::FarPoints`] (naming both frames' blunders when both
+    /// sets look degenerate because of them), or, tolerated, the blunders and the
     /// geometries without them; otherwise the error of the first degenerate
     /// frame that no blunder explains (or of the first, if the sets are still
     /// degenerate without the blunders).

@@ -217,8 +217,7 @@ pub enum RegistrationError {
         them = if *.count == 1 && .also.is_none() { "it" } else { "them" }
     )]
     FarPoints {
-        /// The frame whose points are far (the source, when both frames have
-        /// far points).
+        /// The frame whose points are far (the source, when both frames are).
         frame: Frame,
         /// The 0-based index of the farthest pair.
         pair: usize,
@@ -227,8 +226,12 @@ pub enum RegistrationError {
         /// The farthest pair's distance from the median point over the median
         /// distance (above [`FAR_FACTOR`](crate::far_points::FAR_FACTOR)).
         ratio: f64,
-        /// The far points of the target frame, when the source has some too (a
-        /// blunder in each frame, on different pairs).
+        /// The far points of the target frame, when the target set too looks
+        /// degenerate because of far points of its own (a blunder in each
+        /// frame, on different pairs). Far points are looked for only in a set
+        /// that looks degenerate: a far target point that leaves the target set
+        /// well spread is not named here (the rigid-consistency check names its
+        /// pair once the fit runs).
         #[serde(default, skip_serializing_if = "Option::is_none")]
         also: Option<AlsoFar>,
     },

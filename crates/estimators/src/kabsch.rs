@@ -221,10 +221,9 @@ pub fn fit_moments(moments: &PairMoments) -> RigidFit {
 // took 239 instead of 224 ns.
 #[inline(always)]
 pub fn fit_cross_moments(moments: &CrossMoments) -> RigidFit {
-    let (source_centroid, target_centroid, weighted_cross_covariance, inverse_weight) =
-        moments.centred();
+    let (source_centroid, target_centroid, cross_covariance) = moments.centred();
     rigid_fit(
-        best_rotation(&weighted_cross_covariance).with_singular_values_scaled(inverse_weight),
+        best_rotation(&cross_covariance),
         source_centroid,
         target_centroid,
         moments.weight_sum,

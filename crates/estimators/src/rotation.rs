@@ -102,8 +102,10 @@
 //! (two matrices side by side in one vector register), the sweep usually one
 //! rotation or none (one square root, then a square root and a division in
 //! parallel), reciprocal square roots are taken as `√x · (1/x)` so that the root
-//! and the division overlap, and nothing on the chain depends on which of
-//! several entries is the largest (a data-dependent pick cannot be predicted). A matrix whose
+//! and the division overlap, and no value on the chain is picked by an index
+//! computed from the data (the compiler loads such a pick from memory at the
+//! computed address; the column sort's swaps are branches that nearly always go
+//! the same way). A matrix whose
 //! columns are already orthogonal (diagonal, a signed permutation) skips the start
 //! and is decomposed exactly. No allocation.
 
@@ -113,10 +115,10 @@ use serde::{Deserialize, Serialize};
 /// Sweeps after which the Jacobi iteration stops even when not yet converged.
 ///
 /// Convergence is quadratic and, from the power-iteration start, usually takes one
-/// sweep (never more than two in 3·10⁵ random and point-cloud matrices); stopping
-/// here still
-/// returns a rotation (with `U` and `V` orthogonal to rounding), just a less
-/// accurate one.
+/// sweep (two on random matrices, up to four on matrices with two singular values
+/// tied to within 1e-16 to 1e-6: `tests/accuracy.rs`); stopping here still returns
+/// a rotation
+/// (with `U` and `V` orthogonal to rounding), just a less accurate one.
 pub const MAX_SWEEPS: u32 = 16;
 
 /// Two columns count as orthogonal when `|bᵢ·bⱼ| ≤ TOLERANCE · |bᵢ| |bⱼ|` (a few
@@ -429,26 +431,6 @@ impl RotationFit {
         }
     }
 
-    /// The same rotation for the matrix `factor · H` (`factor > 0`): the
-    /// singular values times `factor`.
-    ///
-    /// ```
-    /// use framereg_core::{Matrix3, Vector3};
-    /// use framereg_estimators::rotation::best_rotation;
-    /// let h = Matrix3::from_diagonal(&Vector3::new(8.0, 4.0, 2.0));
-    /// let fit = best_rotation(&h).with_singular_values_scaled(0.25);
-    /// assert_eq!(fit.singular_values, [2.0, 1.0, 0.5]);
-    /// assert_eq!(fit.rotation, best_rotation(&(h * 0.25)).rotation);
-    /// ```
-    #[must_use]
-    #[inline(always)]
-    pub fn with_singular_values_scaled(self, factor: f64) -> Self {
-        Self {
-            singular_values: self.singular_values.map(|sigma| sigma * factor),
-            ..self
-        }
-    }
-
     /// The maximum of `tr(Rᵀ H)` over SO(3), `σ₁ + σ₂ + det(U Vᵀ) σ₃`: Umeyama's
     /// (1991) `tr(DS)` of Eq. 42 (for the un-normalised `H`), and the largest
     /// eigenvalue of Horn's (1987) quaternion matrix.
@@ -518,15 +500,22 @@ pub fn best_rotation(cross_covariance: &Matrix3) -> RotationFit {
 
 /// Makes columns `I < J` of `B` orthogonal by a plane rotation (one Jacobi step),
 /// applied to `V` too, leaving the longer of the two in column `I`. Returns
-/// `|sin θ|` of the Jacobi angle (0 when the columns already were orthogonal).
+/// `|sin θ|` of the Jacobi angle (0 when the columns already were orthogonal), or
+/// 1 when the columns changed places (see below).
 ///
 /// With `α = |bᵢ|²`, `β = |bⱼ|²`, `γ = bᵢ·bⱼ`, the rotation
 /// `bᵢ ← c bᵢ − s bⱼ`, `bⱼ ← s bᵢ + c bⱼ` zeroes `bᵢ·bⱼ` when `t = tan θ` is the
 /// smaller root of `t² + 2ζ t − 1 = 0`, `ζ = (β − α)/(2γ)` (Rutishauser's choice,
 /// `|θ| ≤ π/4`, which keeps the longer column the longer one). When `β > α` a
 /// quarter turn `(bᵢ, bⱼ) ← (bⱼ, −bᵢ)` is folded in, `(c, s) ← (s, −c)`, so that
-/// the columns come out sorted; the returned sine is that of the Jacobi angle
-/// proper, which is what convergence is read from.
+/// the columns come out sorted. The sweep reads convergence from the returned
+/// sine, and a swap must not pass for convergence, however small the Jacobi
+/// angle: it moves a column into a pair that this sweep has already rotated
+/// with the other column, so that pair is unchecked. (It did pass, until a
+/// review found it: with two singular values within 1e-13 of each other, half
+/// of the random matrices stopped with columns 1e-3 from orthogonal, and the
+/// noiseless corners of a 100 × 100 × 99 box in one random pose in seven gave a
+/// rotation up to 8e-5 rad off.)
 #[inline(always)]
 fn orthogonalise_columns<const I: usize, const J: usize>(b: &mut Columns, v: &mut Columns) -> f64 {
     let alpha = dot(&b[I], &b[I]);
@@ -561,8 +550,9 @@ fn orthogonalise_columns<const I: usize, const J: usize>(b: &mut Columns, v: &mu
         let signed_gamma = if difference < 0.0 { -gamma } else { gamma };
         (k * inverse_root, 2.0 * signed_gamma * inverse_root)
     };
-    let jacobi_sine = s.abs();
-    let (c, s) = if difference > 0.0 { (s, -c) } else { (c, s) };
+    let swapped = difference > 0.0;
+    let jacobi_sine = if swapped { 1.0 } else { s.abs() };
+    let (c, s) = if swapped { (s, -c) } else { (c, s) };
     for columns in [&mut *b, &mut *v] {
         for row in 0..3 {
             let (x, y) = (columns[I][row], columns[J][row]);
@@ -620,7 +610,7 @@ fn square_repeatedly(mut m: [Pair; 6]) -> [Pair; 6] {
 /// picking the largest column: which column that is changes from one matrix to
 /// the next, and the pick (compare, select, reload from memory) sat on the
 /// critical path, about 10 ns of the 32-pair rigid fit; the flips are bit
-/// operations, the sums two additions.
+/// operations, the sums two vector additions.
 #[inline(always)]
 fn dominant_direction([a, b, c, d, e, f]: [f64; 6]) -> [f64; 3] {
     let aligned = |column: [f64; 3], sign_of: f64| {
@@ -701,8 +691,8 @@ fn start(h: &Columns) -> (Columns, Columns) {
 /// squarings, its direction by [`dominant_direction`]. The two iterations run side by side. Each
 /// matrix is first scaled to unit trace so that the 128th power neither
 /// overflows nor underflows (see below). `v₂ = (y × x)/|y × x|` for the two powers'
-/// columns `x` and `y` (the direction of `y` orthogonalised against `x`, crossed
-/// with `x`), and `v₃ ∝ x × (y × x)`.
+/// dominant directions `x` and `y` (the direction of `y` orthogonalised against
+/// `x`, crossed with `x`), and `v₃ ∝ x × (y × x)`.
 ///
 /// Squaring `HᵀH` loses accuracy, but this only saves sweeps: the sweeps that
 /// follow work on `H V₀` itself.
@@ -747,11 +737,11 @@ fn start_basis(h: &Columns) -> (Columns, [f64; 3]) {
     }
     let lanes = square_repeatedly(lanes);
     // The dominant direction of each power (not normalised) and its squared norm.
-    let largest_column = |lane: usize| {
+    let direction_of_lane = |lane: usize| {
         let column = dominant_direction(lanes.map(|entry| entry[lane]));
         (column, dot(&column, &column))
     };
-    let ((x, nx), (y, ny)) = (largest_column(0), largest_column(1));
+    let ((x, nx), (y, ny)) = (direction_of_lane(0), direction_of_lane(1));
     if !(nx > 0.0 && nx.is_finite()) {
         return (
             [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
@@ -937,17 +927,24 @@ mod tests {
     fn a_block_below_the_guard_stays_backward_stable_in_any_unit() {
         // A block of singular values 1e-60 σ₁: here the absolute guard can skip a
         // rotation in one unit and not in another (module docs, step 1), so only
-        // backward stability is promised: the block reproduced to 4e-50 σ₁, the
-        // whole matrix to the rounding of σ₁ (10 ε σ₁), with rotations for U and V.
+        // backward stability is promised: every entry but the dominant one
+        // reproduced to 4e-50 σ₁, that one to the rounding of σ₁ (10 ε σ₁), with
+        // rotations for U and V.
         let block = Matrix3::new(1.0, 0.0, 0.0, 0.0, 1e-60, 0.5e-60, 0.0, -0.25e-60, 0.75e-60);
         for k in -62..=62 {
             let h = block * 2f64.powi(k);
             let svd = SignedSvd::new(&h);
             let sigma1 = svd.signed_singular_values[0];
-            let error = svd.recompose() - h;
-            assert!(error.abs().max() <= 10.0 * f64::EPSILON * sigma1, "2^{k}");
-            let block_error = error.fixed_view::<2, 2>(1, 1).abs().max();
-            assert!(block_error <= 4e-50 * sigma1, "2^{k}: {block_error:e}");
+            let error = (svd.recompose() - h).abs();
+            assert!(error.max() <= 10.0 * f64::EPSILON * sigma1, "2^{k}");
+            // The block and the entries coupling it to the rest: nothing of σ₁
+            // leaks in.
+            let mut off_dominant = error;
+            off_dominant[(0, 0)] = 0.0;
+            assert!(
+                off_dominant.max() <= 4e-50 * sigma1,
+                "2^{k}: {off_dominant:e}"
+            );
             for factor in [svd.u, svd.v] {
                 assert!((factor.transpose() * factor - Matrix3::identity()).norm() < 1e-15);
                 assert!((factor.determinant() - 1.0).abs() < 1e-15);

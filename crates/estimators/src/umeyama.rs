@@ -224,10 +224,9 @@ pub fn fit_moments(moments: &PairMoments) -> SimilarityFit {
 // from 224 to 239 ns when the compiler once left it out of line, behind a memcpy).
 #[inline(always)]
 pub fn fit_cross_moments(moments: &CrossMoments) -> SimilarityFit {
-    let (source_centroid, target_centroid, weighted_cross_covariance, inverse_weight) =
-        moments.centred();
+    let (source_centroid, target_centroid, cross_covariance) = moments.centred();
     similarity_fit(
-        best_rotation(&weighted_cross_covariance).with_singular_values_scaled(inverse_weight),
+        best_rotation(&cross_covariance),
         moments.source_variance_sum(),
         source_centroid,
         target_centroid,

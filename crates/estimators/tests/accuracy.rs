@@ -107,6 +107,113 @@ fn noiseless_clouds_are_recovered_to_a_few_ulps() {
     eprintln!("noiseless clouds: worst rotation error {worst:.2e} rad");
 }
 
+/// Two singular values tied to within `δ`: the Jacobi sweeps must go on until
+/// every pair of columns is orthogonal. A quarter turn folded into a rotation
+/// of columns (1, 2) or (1, 3) used to pass for convergence when its Jacobi
+/// angle was small, leaving a pair unchecked: about half of these matrices came
+/// back with a recomposition error up to 8e-4 (found by review). The rotation
+/// is well determined here (`σ₂ + σ₃ ≥ 0.01`), and it is `Q₁ Q₂ᵀ` exactly.
+#[test]
+fn nearly_tied_singular_values_are_converged() {
+    let mut rng = rng(21);
+    let (mut worst_recomposition, mut worst_angle, mut most_sweeps) = (0.0_f64, 0.0_f64, 0);
+    for delta in [0.0, 1e-16, 1e-15, 1e-14, 1e-13, 1e-12, 1e-10, 1e-8, 1e-6] {
+        for s3 in [0.999, 0.99, 0.9, -0.99] {
+            for _ in 0..500 {
+                let (q1, q2) = (random_rotation(&mut rng), random_rotation(&mut rng));
+                let singular = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0 - delta, s3));
+                let h = q1.to_rotation_matrix().matrix()
+                    * singular
+                    * q2.to_rotation_matrix().matrix().transpose();
+                let svd = SignedSvd::new(&h);
+                let what = format!("σ = (1, 1 − {delta:e}, {s3})");
+                let recomposition = (svd.recompose() - h).abs().max();
+                assert!(
+                    recomposition < 20.0 * f64::EPSILON,
+                    "{what}: {recomposition:e}"
+                );
+                let fit = best_rotation(&h);
+                assert_rotation(&fit.rotation, &what);
+                let angle = angle_between(&fit.rotation, &(q1 * q2.inverse()).to_rotation_matrix());
+                let condition = 1.0 / (1.0 - delta + s3);
+                assert!(angle < 1e-14 * condition, "{what}: {angle:e} rad");
+                worst_recomposition = worst_recomposition.max(recomposition);
+                worst_angle = worst_angle.max(angle / condition);
+                most_sweeps = most_sweeps.max(svd.sweeps);
+            }
+        }
+    }
+    assert!(most_sweeps <= 6, "{most_sweeps} sweeps");
+    eprintln!(
+        "tied singular values: worst recomposition {worst_recomposition:.2e}, worst rotation \
+         error over condition {worst_angle:.2e}, at most {most_sweeps} sweeps"
+    );
+}
+
+/// The noiseless corners of a 100 × 100 × 99 box in random poses (two singular
+/// values of `H` tied, the third 1 % off): every pose recovered to rounding
+/// (one in seven was off by up to 8e-5 rad before the fix above).
+#[test]
+fn a_nearly_cubic_box_is_recovered_in_every_pose() {
+    let mut rng = rng(22);
+    let corners: Vec<Point3> = (0..8)
+        .map(|c| {
+            Point3::new(
+                100.0 * f64::from(c & 1),
+                100.0 * f64::from((c >> 1) & 1),
+                99.0 * f64::from(c >> 2),
+            )
+        })
+        .collect();
+    let mut worst = 0.0_f64;
+    for trial in 0..4_000 {
+        let placement = random_isometry(&mut rng, 1000.0);
+        let truth = random_isometry(&mut rng, 500.0);
+        let points: Vec<Point3> = corners.iter().map(|p| placement * p).collect();
+        let pairs = pairs_through(&truth, 1.0, &points);
+        let mut fit = framereg_estimators::kabsch::RigidFit::identity();
+        framereg_estimators::kabsch::kabsch_into(&pairs, None, &mut fit);
+        let error = rotation_error(&fit.target_from_source, &truth);
+        assert!(error < 1e-13, "trial {trial}: {error:e} rad");
+        worst = worst.max(error);
+    }
+    eprintln!("nearly cubic box: worst rotation error {worst:.2e} rad");
+}
+
+/// Uniform weights do not change a least-squares fit, whatever their size (any
+/// finite positive weight passes validation). Forming `W H` to save the division
+/// squared their range: weights of 1e-170 then underflowed to a rotation 0.97
+/// rad off with a zero scale, and 1e160 overflowed (found by review).
+#[test]
+fn uniform_weights_of_any_size_give_the_unweighted_fit() {
+    let mut rng = rng(23);
+    let truth = random_isometry(&mut rng, 100.0);
+    let points = random_points(&mut rng, 32, Point3::new(50.0, -20.0, 10.0), 100.0);
+    let pairs = pairs_through(&truth, 1.0, &points);
+    for weight in [1e-300, 1e-170, 1e-160, 1.0, 1e160, 1e300] {
+        let weights = vec![weight; pairs.len()];
+        let mut rigid = framereg_estimators::kabsch::RigidFit::identity();
+        framereg_estimators::kabsch::kabsch_into(&pairs, Some(&weights), &mut rigid);
+        let error = rotation_error(&rigid.target_from_source, &truth);
+        assert!(
+            error < 1e-14,
+            "weight {weight:e}: kabsch_into {error:e} rad"
+        );
+        let mut similarity = framereg_estimators::umeyama::SimilarityFit::identity();
+        framereg_estimators::umeyama::umeyama_into(&pairs, Some(&weights), &mut similarity);
+        let error = rotation_error(&similarity.target_from_source, &truth);
+        assert!(
+            error < 1e-14,
+            "weight {weight:e}: umeyama_into {error:e} rad"
+        );
+        assert!(
+            (similarity.scale - 1.0).abs() < 1e-14,
+            "weight {weight:e}: scale {}",
+            similarity.scale
+        );
+    }
+}
+
 #[test]
 fn rank_two_rank_one_and_zero() {
     let mut rng = rng(13);

@@ -214,31 +214,22 @@ impl CrossMoments {
         self.sum_target_source - self.sum_target * mean_source.transpose()
     }
 
-    /// What the fits read: the two centroids, `|W| H` (the cross-covariance
-    /// times the magnitude of the total weight,
-    /// `±(W Σ w e dᵀ − (Σ w e)(Σ w d)ᵀ)`) and `1 / |W|`.
+    /// The two centroids and the cross-covariance with one division (what the fits
+    /// read).
     ///
-    /// `|W| H` has the rotation of `H` and `|W|` times its singular values, and
-    /// needs no division: the one division, for the centroids, then runs beside
-    /// the rotation kernel instead of before it. It is as accurate as `H`
-    /// itself: the same cancellation, with one rounding of `W Σ w e dᵀ` in place
-    /// of one of `Σ w d / W` (and none when `W` is a power of two, as for 32
-    /// unweighted pairs). (`W < 0` comes only from unvalidated negative weights;
-    /// it still gives the `H` of the formula, as before.)
+    /// (`W H = W Σ w e dᵀ − (Σ w e)(Σ w d)ᵀ` would need no division, and saved
+    /// 2 ns of the 32-pair `kabsch_into`, but it squares the range of the
+    /// weights: uniform weights of 1e-170, which validation accepts, made it
+    /// underflow, and 1e160 overflow. Found by review; `H` is formed as before.)
     #[inline(always)]
-    pub(crate) fn centred(&self) -> (Point3, Point3, Matrix3, f64) {
+    pub(crate) fn centred(&self) -> (Point3, Point3, Matrix3) {
         let inverse_weight = 1.0 / self.weight_sum;
-        let scaled_cross_covariance = self.sum_target_source * self.weight_sum
-            - self.sum_target * self.sum_source.transpose();
+        let mean_source = self.sum_source * inverse_weight;
+        let mean_target = self.sum_target * inverse_weight;
         (
-            self.source_reference + self.sum_source * inverse_weight,
-            self.target_reference + self.sum_target * inverse_weight,
-            if self.weight_sum < 0.0 {
-                -scaled_cross_covariance
-            } else {
-                scaled_cross_covariance
-            },
-            inverse_weight.abs(),
+            self.source_reference + mean_source,
+            self.target_reference + mean_target,
+            self.sum_target_source - self.sum_target * mean_source.transpose(),
         )
     }
 
