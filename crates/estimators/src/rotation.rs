@@ -90,8 +90,11 @@
 //! Measured (`tests/accuracy.rs`): over 2·10⁴ random matrices the rotation agrees
 //! with nalgebra's SVD-based one within `3.8e-15 · σ₁/(σ₂ + σ₃)` (5.3e-13 at
 //! worst, on an ill-conditioned matrix) and the singular values within `1.3e-15 σ₁`;
-//! noiseless point clouds give the true rotation within 3.2e-15 rad; the
-//! orthogonality defect `‖RᵀR − I‖` stays below 3.3e-15.
+//! noiseless point clouds give the true rotation within 3.4e-15 rad, and the
+//! corners of a nearly cubic box (two singular values tied) within 3.3e-15 rad in
+//! every pose; matrices with two singular values tied to within 1e-16 to 1e-6
+//! are recomposed within 2.0e-15 σ₁, in at most four sweeps; the orthogonality
+//! defect `‖RᵀR − I‖` stays below 3.3e-15.
 //!
 //! # Speed
 //! About 5× faster than nalgebra's general `Matrix3::svd` with the determinant fix
