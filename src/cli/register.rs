@@ -198,11 +198,11 @@ fn describe_warning(warning: &Warning, input: &PairsFile) -> String {
             };
             format!(
                 "distances disagree between the frames: {} to {other} is {} in the source and \
-                 {} in the target ({:.2}% of the spread); {blame}",
+                 {} in the target ({}); {blame}",
                 input.describe_pair(worst.first),
                 fixed(worst.source_distance, 6),
                 fixed(worst.target_distance, 6),
-                100.0 * worst.relative
+                worst.relative_to_spread()
             )
         }
         Warning::NearlyCollinear { frame, .. } => {

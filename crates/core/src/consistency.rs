@@ -66,6 +66,36 @@ pub struct DistanceDisagreement {
     pub culprit_median_difference: f64,
 }
 
+impl DistanceDisagreement {
+    /// How far the distances disagree, for a message: a percentage of the
+    /// spread up to 1000 %, a multiple of it beyond (a blunder can be billions
+    /// of per cent off, which reads as noise).
+    ///
+    /// ```
+    /// use framereg_core::DistanceDisagreement;
+    /// let mut worst = DistanceDisagreement {
+    ///     first: 0,
+    ///     second: Some(1),
+    ///     source_distance: 100.0,
+    ///     target_distance: 103.0,
+    ///     difference: 3.0,
+    ///     relative: 0.0345,
+    ///     likely_culprit: None,
+    ///     culprit_median_difference: 0.0,
+    /// };
+    /// assert_eq!(worst.relative_to_spread(), "3.45% of the spread");
+    /// worst.relative = 23_094_009.6;
+    /// assert_eq!(worst.relative_to_spread(), "2.309e7 times the spread");
+    /// ```
+    pub fn relative_to_spread(&self) -> String {
+        if self.relative <= 10.0 {
+            format!("{:.2}% of the spread", 100.0 * self.relative)
+        } else {
+            format!("{:.3e} times the spread", self.relative)
+        }
+    }
+}
+
 /// Outcome of the rigid-consistency check.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RigidConsistency {

@@ -93,11 +93,11 @@ impl fmt::Display for Warning {
                 write!(
                     f,
                     "distances disagree between the frames: pair {} to {other} is {} in the \
-                     source and {} in the target ({:.2}% of the spread); ",
+                     source and {} in the target ({}); ",
                     worst.first,
                     worst.source_distance,
                     worst.target_distance,
-                    100.0 * worst.relative
+                    worst.relative_to_spread()
                 )?;
                 match worst.likely_culprit {
                     Some(culprit) => write!(
