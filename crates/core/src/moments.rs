@@ -91,15 +91,36 @@ impl PairMoments {
     /// assert_eq!(PairMoments::default_references(&pairs, None).0.x, 1e9);
     /// ```
     pub fn default_references(pairs: &[PointPair], weights: Option<&[f64]>) -> (Point3, Point3) {
+        let reference = Self::default_reference_pair(pairs, weights);
+        (reference.source, reference.target)
+    }
+
+    /// [`default_references`](Self::default_references) as the pair they come
+    /// from (a pair of `pairs`, or a pair at the origin when there is none), so
+    /// that a moment loop can read them where they are instead of from a copy.
+    ///
+    /// ```
+    /// use framereg_core::{PairMoments, PointPair};
+    /// let pairs = [
+    ///     PointPair::from_arrays([1e9, 2e9, 3e9], [5.0, 5.0, 5.0]),
+    ///     PointPair::from_arrays([1.0, 2.0, 3.0], [4.0, 5.0, 6.0]),
+    /// ];
+    /// assert!(std::ptr::eq(PairMoments::default_reference_pair(&pairs, Some(&[0.0, 1.0])), &pairs[1]));
+    /// assert_eq!(PairMoments::default_reference_pair(&[], None).source.x, 0.0);
+    /// ```
+    #[inline]
+    pub fn default_reference_pair<'a>(
+        pairs: &'a [PointPair],
+        weights: Option<&[f64]>,
+    ) -> &'a PointPair {
+        // Nearly always the first weight: one comparison.
         let first_counted = weights
             .and_then(|weights| weights.iter().position(|&w| w > 0.0))
             .unwrap_or(0);
         pairs
             .get(first_counted)
             .or(pairs.first())
-            .map_or((Point3::origin(), Point3::origin()), |p| {
-                (p.source, p.target)
-            })
+            .unwrap_or(&ORIGIN_PAIR)
     }
 
     /// The moments of `pairs` (weighted when `weights` is given; one weight per
@@ -210,6 +231,12 @@ impl PairMoments {
 }
 
 /// The running sums in plain scalars (what the compiler keeps in registers).
+/// The pair at the origin, the reference of an empty input.
+static ORIGIN_PAIR: PointPair = PointPair {
+    source: Point3::new(0.0, 0.0, 0.0),
+    target: Point3::new(0.0, 0.0, 0.0),
+};
+
 #[derive(Default)]
 struct RawSums {
     w: f64,

@@ -45,6 +45,23 @@ fn both_prefits(pairs: &[PointPair]) -> [Result<Diagnostics, RegistrationError>;
     ]
 }
 
+/// Both prefits call `frame`'s points collinear.
+fn assert_both_prefits_collinear(pairs: &[PointPair], frame: Frame) {
+    for result in both_prefits(pairs) {
+        assert!(
+            matches!(
+                result,
+                Err(RegistrationError::Degenerate {
+                    frame: found,
+                    kind: Degeneracy::Collinear,
+                    ..
+                }) if found == frame
+            ),
+            "{result:?}"
+        );
+    }
+}
+
 fn prefit(pairs: &[PointPair]) -> Result<Diagnostics, RegistrationError> {
     let problem = Problem::new(pairs);
     problem.validate(3)?;
@@ -390,19 +407,7 @@ fn a_far_point_is_named_and_a_real_line_stays_collinear() {
     let mut line: Vec<[f64; 3]> = (0..8).map(|i| [10.0 * i as f64, 0.0, 0.0]).collect();
     line.push([1e9, 0.0, 0.0]);
     let pairs = pairs_for(&line);
-    for result in both_prefits(&pairs) {
-        assert!(
-            matches!(
-                result,
-                Err(RegistrationError::Degenerate {
-                    frame: Frame::Source,
-                    kind: Degeneracy::Collinear,
-                    ..
-                })
-            ),
-            "{result:?}"
-        );
-    }
+    assert_both_prefits_collinear(&pairs, Frame::Source);
 }
 
 /// A blunder in each frame, on different pairs (each alone would make its set
@@ -537,19 +542,7 @@ fn only_a_point_far_in_one_frame_is_a_blunder_and_the_frame_it_cannot_explain_is
         })
         .collect();
     pairs[5].source.x = 1e9;
-    for result in both_prefits(&pairs) {
-        assert!(
-            matches!(
-                result,
-                Err(RegistrationError::Degenerate {
-                    frame: Frame::Target,
-                    kind: Degeneracy::Collinear,
-                    ..
-                })
-            ),
-            "{result:?}"
-        );
-    }
+    assert_both_prefits_collinear(&pairs, Frame::Target);
 }
 
 /// Found by review: the robust prefit looks for no culprit, so it cannot tell a

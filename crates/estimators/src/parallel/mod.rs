@@ -278,7 +278,7 @@ fn one_pass<S: BlockSums>(
     weights: Option<&[f64]>,
     parallelism: Parallelism,
 ) -> (S, Point3, Point3) {
-    let pass = Pass::new(default_reference_pair(pairs, weights));
+    let pass = Pass::new(PairMoments::default_reference_pair(pairs, weights));
     let sums = reduce(pairs, weights, &pass, parallelism.splits(pairs.len()));
     (sums, pass.references.source, pass.references.target)
 }
@@ -305,29 +305,6 @@ impl<'a> Pass<'a> {
             inner_loop: InnerLoop::detect(),
         }
     }
-}
-
-/// The pair at the origin, the reference of an empty input.
-static ORIGIN_PAIR: PointPair = PointPair {
-    source: Point3::new(0.0, 0.0, 0.0),
-    target: Point3::new(0.0, 0.0, 0.0),
-};
-
-/// The reference points [`PairMoments::accumulate`] uses
-/// ([`PairMoments::default_references`]), as the pair they come from: the first
-/// pair of positive weight, the first pair when unweighted or when no weight is
-/// positive, the origin when there is no pair. (Its own copy, so that it inlines.)
-#[inline(always)]
-fn default_reference_pair<'a>(pairs: &'a [PointPair], weights: Option<&[f64]>) -> &'a PointPair {
-    let first_counted = match weights {
-        // Nearly always the first weight: one comparison.
-        Some(weights) => weights.iter().position(|&w| w > 0.0).unwrap_or(0),
-        None => 0,
-    };
-    pairs
-        .get(first_counted)
-        .or(pairs.first())
-        .unwrap_or(&ORIGIN_PAIR)
 }
 
 /// Running sums that can be taken over a block and merged.
@@ -541,7 +518,7 @@ mod tests {
         weights: Option<&[f64]>,
     ) -> S {
         let pass = Pass {
-            references: default_reference_pair(pairs, weights),
+            references: PairMoments::default_reference_pair(pairs, weights),
             inner_loop,
         };
         reduce(pairs, weights, &pass, false)
@@ -613,7 +590,7 @@ mod tests {
                 let PointPair {
                     source: s,
                     target: t,
-                } = *default_reference_pair(&pairs, w);
+                } = *PairMoments::default_reference_pair(&pairs, w);
                 let full = |k| moment_bits(&sums_with::<FullSums>(k, &pairs, w).into_moments(s, t));
                 let cross =
                     |k| cross_bits(&sums_with::<CrossSums>(k, &pairs, w).into_moments(s, t));
