@@ -166,6 +166,34 @@ fn diagnostics_json(
             .unwrap_or(serde_json::Value::Array(Vec::new()));
         object.insert("warnings".to_string(), serde_json::json!(warnings));
         object.insert("warning_details".to_string(), details);
+        // What the method reports of its own, where readers of this JSON have
+        // always found it: the triangle, the iterations, why it stopped (in words,
+        // and as a kind) and its figures, with the typed counters among them.
+        let iteration = registration.iteration();
+        let mut extra = registration.extra().clone();
+        if let Some(hypotheses) = iteration.and_then(|report| report.hypotheses) {
+            extra.insert("hypotheses".to_string(), hypotheses as f64);
+        }
+        if let Some(inliers) = iteration.and_then(|report| report.inliers) {
+            extra.insert("inliers".to_string(), inliers as f64);
+        }
+        object.insert(
+            "triangle".to_string(),
+            serde_json::json!(registration.triangle()),
+        );
+        object.insert(
+            "iterations".to_string(),
+            serde_json::json!(registration.iterations()),
+        );
+        object.insert(
+            "termination".to_string(),
+            serde_json::json!(iteration.map(|report| report.detail.as_str())),
+        );
+        object.insert(
+            "termination_kind".to_string(),
+            serde_json::json!(registration.termination()),
+        );
+        object.insert("extra".to_string(), serde_json::json!(extra));
     }
     Ok(value)
 }
@@ -419,7 +447,7 @@ fn readable_report(registration: &Registration, input: &PairsFile, warnings: &[S
         ),
         (None, _) => String::new(),
     };
-    if let Some(triangle) = &registration.diagnostics.triangle {
+    if let Some(triangle) = registration.triangle() {
         // The paper's frame O is built on this triangle (source frame): its shape
         // is what the 3-point method's accuracy depends on.
         let [a, b, c] = triangle.indices;

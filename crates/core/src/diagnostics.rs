@@ -1,16 +1,17 @@
 //! [`Diagnostics`]: what a registration found out about its input and its fit.
 //!
-//! Every estimator runs [`Diagnostics::prefit`] before fitting: the degeneracy test
+//! [`Estimator::estimate`](crate::Estimator::estimate) runs [`Diagnostics::prefit`]
+//! once per problem: the degeneracy test
 //! on both point sets (an `Err` when a rotation cannot be determined), the rigid
 //! consistency check, and warnings for what is suspicious but not fatal. The
 //! consensus methods run [`Diagnostics::prefit_robust`] instead, which goes on past
 //! a blunder that only makes a set look collinear ([`crate::far_points`]) and
-//! leaves naming the bad pairs to their inlier mask. After the
-//! fit the estimator adds what it knows (a wanted reflection, iterations, the
-//! triangle of the 3-point method) and [`Registration`](crate::Registration) adds
-//! the residual figures.
+//! leaves naming the bad pairs to their inlier mask ([`PrefitPolicy`]). After the
+//! fit, the method's own findings (a wanted reflection, its warnings) are added
+//! and [`Registration`](crate::Registration) adds the residual figures; what is
+//! specific to a method (the 3-point triangle, iterations) is its
+//! [`MethodReport`](crate::MethodReport).
 
-use std::collections::BTreeMap;
 use std::fmt;
 
 use serde::{Deserialize, Serialize};
@@ -22,7 +23,6 @@ use crate::geometry::PointSetGeometry;
 use crate::moments::PairMoments;
 use crate::problem::Problem;
 use crate::reflection::ReflectionReport;
-use crate::triangle::TriangleGeometry;
 
 /// Above this relative distance disagreement (over the source RMS spread) the
 /// rigid-consistency check warns.
@@ -168,20 +168,12 @@ pub struct Diagnostics {
     pub consistency: RigidConsistency,
     /// Set when the best orthogonal fit wanted a reflection.
     pub reflection: Option<ReflectionReport>,
-    /// The triangle the 3-point method used.
-    pub triangle: Option<TriangleGeometry>,
-    /// Iterations of an iterative method.
-    pub iterations: Option<usize>,
-    /// Why an iterative method stopped.
-    pub termination: Option<String>,
     /// RMS of the residuals (filled in by [`Registration`](crate::Registration)).
     pub rms: f64,
     /// Largest residual (filled in by [`Registration`](crate::Registration)).
     pub max_residual: f64,
     /// Everything worth a human's attention, in the order found.
     pub warnings: Vec<Warning>,
-    /// Method-specific figures by name (e.g. `"hypotheses"`).
-    pub extra: BTreeMap<String, f64>,
 }
 
 impl Diagnostics {
@@ -216,7 +208,7 @@ impl Diagnostics {
         moments: &PairMoments,
         scale_model: ScaleModel,
     ) -> Result<Self, RegistrationError> {
-        Self::prefit_with(problem, moments, scale_model, FarPointPolicy::Reject)
+        Self::prefit_as(problem, moments, scale_model, PrefitPolicy::Strict)
     }
 
     /// [`prefit`](Self::prefit) for a method that rejects outliers by itself
@@ -254,14 +246,20 @@ impl Diagnostics {
         moments: &PairMoments,
         scale_model: ScaleModel,
     ) -> Result<Self, RegistrationError> {
-        Self::prefit_with(problem, moments, scale_model, FarPointPolicy::Tolerate)
+        Self::prefit_as(problem, moments, scale_model, PrefitPolicy::Robust)
     }
 
-    fn prefit_with(
+    /// [`prefit`](Self::prefit) or [`prefit_robust`](Self::prefit_robust), as
+    /// `policy` says (what [`Estimator::estimate`](crate::Estimator::estimate)
+    /// runs for a method's [`prefit_policy`](crate::Estimator::prefit_policy)).
+    ///
+    /// # Errors
+    /// As the function `policy` names.
+    pub fn prefit_as(
         problem: &Problem<'_>,
         moments: &PairMoments,
         scale_model: ScaleModel,
-        far_point_policy: FarPointPolicy,
+        far_point_policy: PrefitPolicy,
     ) -> Result<Self, RegistrationError> {
         let (source, target) = geometries(moments);
         for (frame, geometry) in [(Frame::Source, &source), (Frame::Target, &target)] {
@@ -285,8 +283,8 @@ impl Diagnostics {
                 None => (source, target),
             };
         let culprit_search = match far_point_policy {
-            FarPointPolicy::Reject => CulpritSearch::WhenInconsistent,
-            FarPointPolicy::Tolerate => CulpritSearch::Never,
+            PrefitPolicy::Strict => CulpritSearch::WhenInconsistent,
+            PrefitPolicy::Robust => CulpritSearch::Never,
         };
         let spread_ratio = target.rms_spread / source.rms_spread;
         let consistency = RigidConsistency::check(
@@ -330,13 +328,9 @@ impl Diagnostics {
             target,
             consistency,
             reflection: None,
-            triangle: None,
-            iterations: None,
-            termination: None,
             rms: 0.0,
             max_residual: 0.0,
             warnings,
-            extra: BTreeMap::new(),
         })
     }
 
@@ -350,37 +344,62 @@ impl Diagnostics {
         self
     }
 
-    /// Records the triangle of a 3-point registration.
+    /// Adds the warnings a method gave of its own
+    /// ([`Fit::warnings`](crate::Fit::warnings)), except a nearly-collinear
+    /// warning for a frame the pre-fit checks already called nearly collinear.
     #[must_use]
-    pub fn with_triangle(mut self, triangle: TriangleGeometry) -> Self {
-        self.triangle = Some(triangle);
+    pub fn with_fit_warnings(mut self, warnings: Vec<Warning>) -> Self {
+        for warning in warnings {
+            let already_warned = match &warning {
+                Warning::NearlyCollinear { frame, .. } => self.warnings.iter().any(
+                    |w| matches!(w, Warning::NearlyCollinear { frame: warned, .. } if warned == frame),
+                ),
+                _ => false,
+            };
+            if !already_warned {
+                self.warnings.push(warning);
+            }
+        }
         self
     }
 
-    /// Records the iterations and the reason an iterative method stopped.
-    #[must_use]
-    pub fn with_iterations(mut self, iterations: usize, termination: impl Into<String>) -> Self {
-        self.iterations = Some(iterations);
-        self.termination = Some(termination.into());
-        self
-    }
-
-    /// Records a method-specific figure.
-    #[must_use]
-    pub fn with_extra(mut self, name: impl Into<String>, value: f64) -> Self {
-        self.extra.insert(name.into(), value);
-        self
+    /// The shapes of both point sets as the pre-fit checks judge them, without
+    /// the consistency check: what a robust method measures its convergence
+    /// against. With [`PrefitPolicy::Robust`], a set that looks collinear only
+    /// because of a few far points gives the shapes without them.
+    ///
+    /// # Errors
+    /// As [`prefit_as`](Self::prefit_as) for the degeneracy and range checks.
+    pub fn geometries_as(
+        problem: &Problem<'_>,
+        moments: &PairMoments,
+        policy: PrefitPolicy,
+    ) -> Result<(PointSetGeometry, PointSetGeometry), RegistrationError> {
+        let (source, target) = geometries(moments);
+        for (frame, geometry) in [(Frame::Source, &source), (Frame::Target, &target)] {
+            out_of_range(problem, frame, geometry)?;
+        }
+        Ok(
+            match Self::require_fit(problem, [&source, &target], policy)? {
+                Some((_, core_source, core_target)) => (core_source, core_target),
+                None => (source, target),
+            },
+        )
     }
 }
 
-/// What [`Diagnostics::prefit_with`] does with a set that looks collinear only
-/// because of far points.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum FarPointPolicy {
-    /// Least squares: an error naming the farthest point.
-    Reject,
-    /// Consensus methods: a warning, and the warnings judged without them.
-    Tolerate,
+/// Which pre-fit checks a method runs ([`Diagnostics::prefit_as`]): what happens
+/// to a set that looks collinear only because of far points.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+#[non_exhaustive]
+pub enum PrefitPolicy {
+    /// Least squares ([`Diagnostics::prefit`]): an error naming the farthest point.
+    Strict,
+    /// Methods that reject outliers by themselves
+    /// ([`Diagnostics::prefit_robust`]): a warning, and the warnings judged
+    /// without the far points.
+    Robust,
 }
 
 impl Diagnostics {
@@ -396,7 +415,7 @@ impl Diagnostics {
     fn require_fit(
         problem: &Problem<'_>,
         [source, target]: [&PointSetGeometry; 2],
-        policy: FarPointPolicy,
+        policy: PrefitPolicy,
     ) -> Result<Option<(Vec<FarPoints>, PointSetGeometry, PointSetGeometry)>, RegistrationError>
     {
         let checks = [
@@ -427,7 +446,7 @@ impl Diagnostics {
             return Err(first_error);
         }
         match policy {
-            FarPointPolicy::Reject => {
+            PrefitPolicy::Strict => {
                 let first = &far[0];
                 Err(RegistrationError::FarPoints {
                     frame: first.frame,
@@ -442,7 +461,7 @@ impl Diagnostics {
                     }),
                 })
             }
-            FarPointPolicy::Tolerate => Ok(Some((far, core_source, core_target))),
+            PrefitPolicy::Robust => Ok(Some((far, core_source, core_target))),
         }
     }
 }

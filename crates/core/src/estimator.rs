@@ -1,6 +1,10 @@
-//! The [`Estimator`] trait every registration method implements.
+//! The [`Estimator`] trait every registration method implements: a cheap
+//! [`fit`](Estimator::fit) and the rich [`estimate`](Estimator::estimate) built on it.
 
+use crate::diagnostics::{Diagnostics, PrefitPolicy, ScaleModel};
 use crate::error::RegistrationError;
+use crate::fit::Fit;
+use crate::moments::PairMoments;
 use crate::problem::Problem;
 use crate::registration::Registration;
 
@@ -10,14 +14,54 @@ use crate::registration::Registration;
 /// and shared across threads as `Arc<dyn Estimator>`. Anything that takes a method
 /// takes `&dyn Estimator`.
 ///
+/// # Two paths
+/// - [`fit`](Self::fit) (required) validates the input ([`Problem::validate`]) and
+///   fits, and nothing more: no pairwise consistency check, no residual vector.
+///   Composite methods call it in their inner loops (RANSAC refits, GNC and IRLS
+///   solves, local zones, Monte Carlo trials).
+/// - [`estimate`](Self::estimate) (provided, by [`estimate_by_fit`]) runs the
+///   pre-fit [`Diagnostics`] once, fits, and returns the rich [`Registration`]:
+///   residuals of every pair in input order, the fit figures, every warning. Its
+///   transform is the fit's, to the bit.
+///
 /// # Contract
-/// - `estimate` validates the problem ([`Problem::validate`]) and the geometry
-///   ([`Diagnostics::prefit`](crate::Diagnostics::prefit)) and returns a typed error
-///   for bad input: never a silent identity, never a panic.
+/// - Bad input is a typed error: never a silent identity, never a panic.
 /// - Residuals (and the inlier mask, when the method classifies) are in input order.
 /// - For a given problem (including its seed) the result is the same bits every
 ///   time, on any number of threads.
-/// - Every implementation passes `framereg_core::testkit::conformance`.
+/// - An iterative method that stops at its iteration cap returns its last
+///   estimate from `fit` (with [`Termination::IterationCap`](crate::Termination));
+///   `estimate` turns that into [`RegistrationError::NotConverged`] with the
+///   registration inside.
+/// - Every implementation passes `framereg_core::testkit::conformance`, which
+///   also checks that `fit` and `estimate` agree to the bit.
+///
+/// # Example: a method of your own
+/// ```
+/// use framereg_core::{Estimator, Fit, Isometry3, PointPair, Problem, RegistrationError};
+/// /// Registers by the centroid shift alone (a toy: no rotation).
+/// #[derive(Debug)]
+/// struct CentroidShift;
+/// impl Estimator for CentroidShift {
+///     fn name(&self) -> &str { "centroid-shift" }
+///     fn min_pairs(&self) -> usize { 3 }
+///     fn fit(&self, problem: &Problem<'_>) -> Result<Fit, RegistrationError> {
+///         problem.validate(self.min_pairs())?;
+///         let n = problem.len() as f64;
+///         let shift = problem.pairs().iter().map(|p| p.target - p.source).sum::<nalgebra::Vector3<f64>>() / n;
+///         Ok(Fit::new(Isometry3::translation(shift.x, shift.y, shift.z), 1.0))
+///     }
+/// }
+/// let pairs = [
+///     PointPair::from_arrays([0.0, 0.0, 0.0], [5.0, 0.0, 0.0]),
+///     PointPair::from_arrays([1.0, 0.0, 0.0], [6.0, 0.0, 0.0]),
+///     PointPair::from_arrays([0.0, 1.0, 0.0], [5.0, 1.0, 0.0]),
+/// ];
+/// let registration = CentroidShift.estimate(&Problem::new(&pairs))?;
+/// assert_eq!(registration.target_from_source.translation.vector.x, 5.0);
+/// assert_eq!(registration.rms(), 0.0);
+/// # Ok::<(), RegistrationError>(())
+/// ```
 pub trait Estimator: Send + Sync + std::fmt::Debug {
     /// Stable, kebab-case identifier for tables and the command line, e.g. `"kabsch"`.
     fn name(&self) -> &str;
@@ -30,9 +74,72 @@ pub trait Estimator: Send + Sync + std::fmt::Debug {
         false
     }
 
-    /// Estimates the registration.
+    /// Which pre-fit checks [`estimate`](Self::estimate) runs: strict for least
+    /// squares (a blunder that makes a set look collinear is an error),
+    /// [`PrefitPolicy::Robust`] for a method that rejects outliers by itself.
+    fn prefit_policy(&self) -> PrefitPolicy {
+        PrefitPolicy::Strict
+    }
+
+    /// Validates the problem and fits: the cheap path (see the trait docs).
     ///
     /// # Errors
     /// See [`RegistrationError`].
-    fn estimate(&self, problem: &Problem<'_>) -> Result<Registration, RegistrationError>;
+    fn fit(&self, problem: &Problem<'_>) -> Result<Fit, RegistrationError>;
+
+    /// Estimates the registration with every diagnostic (see the trait docs).
+    ///
+    /// # Errors
+    /// See [`RegistrationError`].
+    fn estimate(&self, problem: &Problem<'_>) -> Result<Registration, RegistrationError> {
+        estimate_by_fit(self, problem)
+    }
+}
+
+/// The rich estimate from a method's [`fit`](Estimator::fit): the one sequence
+/// every method shares.
+///
+/// 1. Fit. On a fit error the input checks and the pre-fit diagnostics speak first
+///    (a degenerate set is reported as such, not as whatever the fit made of it).
+/// 2. The pre-fit [`Diagnostics`] of the method's [`PrefitPolicy`], on the fit's
+///    moments when it took them (one pass over the pairs, not two).
+/// 3. [`Registration::from_fit`]: residuals, fit figures, the method's report and
+///    warnings.
+/// 4. A fit that stopped at its iteration cap becomes
+///    [`RegistrationError::NotConverged`] carrying that registration.
+///
+/// # Errors
+/// Those of the method's `fit`, [`Problem::validate`] and the pre-fit diagnostics.
+pub fn estimate_by_fit<E: Estimator + ?Sized>(
+    estimator: &E,
+    problem: &Problem<'_>,
+) -> Result<Registration, RegistrationError> {
+    let scale_model = if estimator.estimates_scale() {
+        ScaleModel::Similarity
+    } else {
+        ScaleModel::Rigid
+    };
+    let policy = estimator.prefit_policy();
+    let fit = match estimator.fit(problem) {
+        Ok(fit) => fit,
+        Err(error) => {
+            problem.validate(estimator.min_pairs())?;
+            let moments = PairMoments::accumulate(problem.pairs(), problem.weights());
+            Diagnostics::prefit_as(problem, &moments, scale_model, policy)?;
+            return Err(error);
+        }
+    };
+    let moments = match fit.moments {
+        Some(moments) => moments,
+        None => PairMoments::accumulate(problem.pairs(), problem.weights()),
+    };
+    let diagnostics = Diagnostics::prefit_as(problem, &moments, scale_model, policy)?;
+    let registration = Registration::from_fit(estimator.name(), fit, problem, diagnostics);
+    match registration.report.iteration() {
+        Some(report) if !report.termination.converged() => Err(RegistrationError::NotConverged {
+            iterations: report.iterations,
+            best: Box::new(registration),
+        }),
+        _ => Ok(registration),
+    }
 }

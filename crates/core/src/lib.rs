@@ -58,6 +58,7 @@ pub mod diagnostics;
 pub mod error;
 pub mod estimator;
 pub mod far_points;
+pub mod fit;
 pub mod geometry;
 pub mod mapping;
 pub mod math;
@@ -75,9 +76,10 @@ pub mod testkit;
 pub mod triangle;
 
 pub use consistency::{CulpritSearch, DistanceDisagreement, RigidConsistency};
-pub use diagnostics::{Diagnostics, ScaleModel, Warning};
+pub use diagnostics::{Diagnostics, PrefitPolicy, ScaleModel, Warning};
 pub use error::{AlsoFar, Degeneracy, Field, Frame, RegistrationError};
-pub use estimator::Estimator;
+pub use estimator::{Estimator, estimate_by_fit};
+pub use fit::{Fit, IterationReport, MethodReport, Termination};
 pub use geometry::PointSetGeometry;
 pub use mapping::Mapping;
 pub use math::{
@@ -96,6 +98,7 @@ pub use triangle::TriangleGeometry;
 const _: () = {
     const fn assert_send_sync<T: Send + Sync>() {}
     assert_send_sync::<Registration>();
+    assert_send_sync::<Fit>();
     assert_send_sync::<RegistrationError>();
     assert_send_sync::<Problem<'static>>();
     assert_send_sync::<Box<dyn Estimator>>();

@@ -1,12 +1,17 @@
 //! [`Registration`]: the result every estimator returns.
 
+use std::collections::BTreeMap;
+
 use serde::{Deserialize, Serialize};
 
 use crate::diagnostics::Diagnostics;
+use crate::fit::{Fit, IterationReport, MethodReport, Termination};
 use crate::mapping::Mapping;
 use crate::math::{Isometry3, Matrix4, Point3, Similarity3, Translation3};
 use crate::metrics::residuals;
 use crate::pair::PointPair;
+use crate::problem::Problem;
+use crate::triangle::TriangleGeometry;
 
 /// An estimated registration: the transform, how well it fits each pair, and what
 /// the estimator found out on the way.
@@ -31,7 +36,18 @@ pub struct Registration {
     pub weights: Option<Vec<f64>>,
     /// Input checks and fit figures.
     pub diagnostics: Diagnostics,
+    /// What the method found out on the way (the 3-point triangle, the iterations
+    /// of a robust method).
+    #[serde(default = "closed_form")]
+    pub report: MethodReport,
 }
+
+fn closed_form() -> MethodReport {
+    MethodReport::ClosedForm
+}
+
+/// What [`Registration::extra`] lends when a method has no figures of its own.
+static NO_EXTRA: BTreeMap<String, f64> = BTreeMap::new();
 
 impl Registration {
     /// A registration from its transform: computes the residuals over `pairs` and
@@ -70,9 +86,84 @@ impl Registration {
             inliers: None,
             weights: None,
             diagnostics,
+            report: MethodReport::ClosedForm,
         };
         registration.refresh_fit_figures();
         registration
+    }
+
+    /// The rich registration of a method's [`Fit`] on `problem`, after the pre-fit
+    /// `diagnostics`: the method's own warnings and wanted reflection join the
+    /// diagnostics, the residuals of every pair are taken, the inlier mask (narrowed
+    /// to the pairs of positive weight) and the final weights are kept, and the
+    /// method's report is carried over. The transform is the fit's, to the bit.
+    ///
+    /// ```
+    /// use framereg_core::{Diagnostics, Fit, Isometry3, PairMoments, PointPair, Problem,
+    ///     Registration, ScaleModel};
+    /// let pairs = [
+    ///     PointPair::from_arrays([0.0, 0.0, 0.0], [1.0, 0.0, 0.0]),
+    ///     PointPair::from_arrays([1.0, 0.0, 0.0], [2.0, 0.0, 0.0]),
+    ///     PointPair::from_arrays([0.0, 1.0, 0.0], [1.0, 1.0, 0.0]),
+    /// ];
+    /// let problem = Problem::new(&pairs);
+    /// let moments = PairMoments::accumulate(&pairs, None);
+    /// let diagnostics = Diagnostics::prefit(&problem, &moments, ScaleModel::Rigid)?;
+    /// let fit = Fit::new(Isometry3::translation(1.0, 0.0, 0.0), 1.0);
+    /// let registration = Registration::from_fit("hand-made", fit, &problem, diagnostics);
+    /// assert_eq!((registration.rms(), registration.residuals.len()), (0.0, 3));
+    /// # Ok::<(), framereg_core::RegistrationError>(())
+    /// ```
+    pub fn from_fit(
+        method: impl Into<String>,
+        fit: Fit,
+        problem: &Problem<'_>,
+        diagnostics: Diagnostics,
+    ) -> Self {
+        let diagnostics = diagnostics
+            .with_fit_warnings(fit.warnings)
+            .with_reflection(fit.reflection);
+        let mut registration = Self::new(
+            method,
+            fit.target_from_source,
+            fit.scale,
+            problem.pairs(),
+            diagnostics,
+        );
+        registration.report = fit.report;
+        if let Some(mask) = fit.inliers {
+            registration = registration.with_inliers(mask);
+        }
+        registration = registration.leaving_out_zero_weights(problem.weights());
+        if let Some(weights) = fit.weights {
+            registration = registration.with_weights(weights);
+        }
+        registration
+    }
+
+    /// The triangle the paper's 3-point method built its frame on.
+    pub fn triangle(&self) -> Option<&TriangleGeometry> {
+        self.report.triangle()
+    }
+
+    /// The iteration report of an iterative or consensus method.
+    pub fn iteration(&self) -> Option<&IterationReport> {
+        self.report.iteration()
+    }
+
+    /// Iterations of an iterative method (hypotheses of a consensus method).
+    pub fn iterations(&self) -> Option<usize> {
+        self.iteration().map(|report| report.iterations)
+    }
+
+    /// Why an iterative method stopped.
+    pub fn termination(&self) -> Option<Termination> {
+        self.iteration().map(|report| report.termination)
+    }
+
+    /// Method-specific figures by name (empty for a method without any).
+    pub fn extra(&self) -> &BTreeMap<String, f64> {
+        self.iteration().map_or(&NO_EXTRA, |report| &report.extra)
     }
 
     /// The same registration with an inlier mask (input order); the RMS and maximum

@@ -14,7 +14,10 @@
 //! 6. `TooFewPairs` below `min_pairs`, `NonFinite` naming the pair on NaN, and
 //!    `Degenerate` on collinear points;
 //! 7. the same problem and seed give bit-identical output;
-//! 8. the method runs from several threads at once as `&dyn Estimator`.
+//! 8. the method runs from several threads at once as `&dyn Estimator`;
+//! 9. the cheap [`Estimator::fit`](crate::Estimator::fit) and `estimate` agree to
+//!    the bit (transform, scale, mask, weights, method report), and `fit` gives
+//!    the same typed input errors.
 //!
 //! Every rotation returned is checked to be orthonormal with determinant +1.
 //!
@@ -118,6 +121,67 @@ pub fn conformance(estimator: &dyn Estimator) {
     check_permutation(estimator, &mut rng, count);
     check_errors(estimator, &mut rng, count);
     check_determinism_and_threads(estimator, &mut rng, count);
+    check_fit_agrees_with_estimate(estimator, &mut rng, count);
+}
+
+/// The cheap [`Estimator::fit`] and the rich [`Estimator::estimate`] give the same
+/// transform, scale, inlier mask and weights to the bit, on clean and on noisy
+/// data, and `fit` gives the same typed errors for too few pairs and a NaN.
+fn check_fit_agrees_with_estimate(estimator: &dyn Estimator, rng: &mut ChaCha8Rng, count: usize) {
+    let name = estimator.name();
+    let truth = random_isometry(rng, 800.0);
+    let points = random_points(rng, count, Point3::new(100.0, -50.0, 20.0), 700.0);
+    for noise in [0.0, 0.3] {
+        let mut pairs = pairs_through(&truth, 1.0, &points);
+        for pair in pairs.iter_mut() {
+            pair.target += Vector3::new(
+                rng.random_range(-noise..=noise),
+                rng.random_range(-noise..=noise),
+                rng.random_range(-noise..=noise),
+            );
+        }
+        let problem = Problem::new(&pairs).with_seed(7);
+        let fit = estimator
+            .fit(&problem)
+            .unwrap_or_else(|e| panic!("{name}: fit: unexpected error: {e}"));
+        let registration = estimate_ok(estimator, &problem, "fit against estimate");
+        assert_eq!(
+            fit.target_from_source, registration.target_from_source,
+            "{name}: fit and estimate give the same transform (noise {noise})"
+        );
+        assert_eq!(
+            fit.scale.to_bits(),
+            registration.scale.to_bits(),
+            "{name}: same scale"
+        );
+        assert_eq!(
+            fit.inliers, registration.inliers,
+            "{name}: same inlier mask"
+        );
+        assert_eq!(fit.weights, registration.weights, "{name}: same weights");
+        assert_eq!(
+            fit.report, registration.report,
+            "{name}: same method report"
+        );
+    }
+    let pairs = pairs_through(&truth, 1.0, &points);
+    let too_few = &pairs[..estimator.min_pairs() - 1];
+    assert!(
+        matches!(
+            estimator.fit(&Problem::new(too_few)),
+            Err(RegistrationError::TooFewPairs { .. })
+        ),
+        "{name}: fit below min_pairs gives TooFewPairs"
+    );
+    let mut with_nan = pairs.clone();
+    with_nan[1].source.y = f64::NAN;
+    assert!(
+        matches!(
+            estimator.fit(&Problem::new(&with_nan)),
+            Err(RegistrationError::NonFinite { index: 1, .. })
+        ),
+        "{name}: fit names the pair with a NaN"
+    );
 }
 
 fn estimate_ok(estimator: &dyn Estimator, problem: &Problem<'_>, what: &str) -> Registration {

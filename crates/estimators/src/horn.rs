@@ -34,8 +34,8 @@ use serde::{Deserialize, Serialize};
 
 use framereg_core::error::Field;
 use framereg_core::{
-    Diagnostics, Estimator, Isometry3, Matrix3, Matrix4, PairMoments, Point3, Problem,
-    ReflectionReport, Registration, RegistrationError, ScaleModel, Translation3, UnitQuaternion,
+    Estimator, Fit, Isometry3, Matrix3, Matrix4, PairMoments, Point3, Problem, ReflectionReport,
+    RegistrationError, Translation3, UnitQuaternion,
 };
 
 /// Horn's (1987) unit-quaternion least-squares registration, weighted, rigid (see
@@ -87,27 +87,30 @@ impl Estimator for Horn {
     }
 
     /// # Errors
-    /// Those of [`Problem::validate`] and
-    /// [`Diagnostics::prefit`](framereg_core::Diagnostics::prefit).
-    fn estimate(&self, problem: &Problem<'_>) -> Result<Registration, RegistrationError> {
+    /// Those of [`Problem::validate`], and [`RegistrationError::NonFinite`] naming
+    /// the largest value should the products of finite coordinates overflow (the
+    /// pre-fit checks of `estimate` report that first, as out of range).
+    fn fit(&self, problem: &Problem<'_>) -> Result<Fit, RegistrationError> {
         problem.validate(self.min_pairs())?;
-        let pairs = problem.pairs();
-        let moments = PairMoments::accumulate(pairs, problem.weights());
-        let diagnostics = Diagnostics::prefit(problem, &moments, ScaleModel::Rigid)?;
-        let cross_covariance = moments.cross_covariance();
-        // Finite coordinates whose products overflow are caught by the pre-fit
-        // checks; should any slip through, name the largest pair.
-        let rotation = horn_rotation(&cross_covariance).ok_or_else(|| overflow(problem))?;
-        // Horn §2: the translation takes the rotated source centroid to the target's.
-        let translation =
-            moments.target_centroid().coords - rotation * moments.source_centroid().coords;
-        let target_from_source = Isometry3::from_parts(Translation3::from(translation), rotation);
-        let diagnostics = diagnostics.with_reflection(ReflectionReport::check(&cross_covariance));
-        Ok(
-            Registration::new(Self::NAME, target_from_source, 1.0, pairs, diagnostics)
-                .leaving_out_zero_weights(problem.weights()),
-        )
+        let moments = PairMoments::accumulate(problem.pairs(), problem.weights());
+        let fit = fit_moments(&moments).ok_or_else(|| overflow(problem))?;
+        Ok(fit.with_moments(moments))
     }
+}
+
+/// Horn's fit for the given moments (no pass over the pairs), or `None` when the
+/// cross-covariance is not finite.
+pub(crate) fn fit_moments(moments: &PairMoments) -> Option<Fit> {
+    let cross_covariance = moments.cross_covariance();
+    let rotation = horn_rotation(&cross_covariance)?;
+    // Horn §2: the translation takes the rotated source centroid to the target's.
+    let translation =
+        moments.target_centroid().coords - rotation * moments.source_centroid().coords;
+    let target_from_source = Isometry3::from_parts(Translation3::from(translation), rotation);
+    Some(
+        Fit::new(target_from_source, 1.0)
+            .with_reflection(ReflectionReport::check(&cross_covariance)),
+    )
 }
 
 /// Horn's symmetric 4×4 matrix `N` (Horn 1987 §4) for the cross-covariance

@@ -33,8 +33,8 @@
 //! gives every measured run).
 
 use framereg_core::{
-    Diagnostics, Estimator, Isometry3, PairMoments, Point3, PointPair, Problem, Registration,
-    RegistrationError, ScaleModel, Translation3,
+    Estimator, Fit, Isometry3, PairMoments, Point3, PointPair, Problem, RegistrationError,
+    Translation3,
 };
 use serde::{Deserialize, Serialize};
 
@@ -109,20 +109,10 @@ impl Estimator for Kabsch {
         3
     }
 
-    fn estimate(&self, problem: &Problem<'_>) -> Result<Registration, RegistrationError> {
+    fn fit(&self, problem: &Problem<'_>) -> Result<Fit, RegistrationError> {
         problem.validate(self.min_pairs())?;
         let moments = accumulate_moments_with(problem.pairs(), problem.weights(), self.parallelism);
-        let diagnostics = Diagnostics::prefit(problem, &moments, ScaleModel::Rigid)?;
-        let fit = fit_moments(&moments);
-        let diagnostics = diagnostics.with_reflection(fit.rotation.reflection());
-        Ok(Registration::new(
-            NAME,
-            fit.target_from_source,
-            1.0,
-            problem.pairs(),
-            diagnostics,
-        )
-        .leaving_out_zero_weights(problem.weights()))
+        Ok(fit_moments(&moments).to_fit().with_moments(moments))
     }
 }
 
@@ -143,6 +133,20 @@ pub struct RigidFit {
 }
 
 impl RigidFit {
+    /// The fit as the trait's [`Fit`]: the transform, scale 1, the singular values
+    /// and the wanted reflection, if any.
+    ///
+    /// ```
+    /// use framereg_estimators::kabsch::RigidFit;
+    /// let fit = RigidFit::identity().to_fit();
+    /// assert_eq!(fit.scale, 1.0);
+    /// ```
+    #[inline]
+    pub fn to_fit(&self) -> Fit {
+        Fit::new(self.target_from_source, 1.0)
+            .with_rotation_figures(self.rotation.singular_values, self.rotation.reflection())
+    }
+
     /// The identity fit with zero weight: a starting value for caller storage.
     ///
     /// ```

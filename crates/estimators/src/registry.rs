@@ -28,7 +28,7 @@ use serde::{Deserialize, Serialize};
 use framereg_core::{Estimator, RegistrationError};
 
 use crate::robust::{
-    Gnc, GncParams, Irls, IrlsParams, Kernel, L1, MinimalSolver, Minimax, Ransac, RansacParams,
+    Gnc, GncParams, Irls, IrlsParams, Kernel, L1, MinimalMethod, Minimax, Ransac, RansacParams,
     Scale, SocpParams, Surrogate,
 };
 use crate::{Horn, Kabsch, ThreePoint, TripleChoice, Umeyama};
@@ -297,7 +297,7 @@ const ENTRIES: &[Entry] = &[
                 min_inliers: params.count("min-inliers")?,
                 exhaustive_limit: params.integer("exhaustive-limit")?,
                 known_inliers: params.indices("known-inliers")?,
-                minimal_solver: params.choice::<MinimalSolver>("minimal")?,
+                minimal_solver: params.choice::<MinimalMethod>("minimal")?,
                 parallelism: params.choice("parallelism")?,
             };
             Ok(Box::new(Ransac::new(ransac_params)?))

@@ -75,8 +75,8 @@ use framereg_core::diagnostics::Warning;
 use framereg_core::error::{Degeneracy, Field, Frame};
 use framereg_core::geometry::{COINCIDENT_RATIO, COLLINEAR_RATIO, NEARLY_COLLINEAR_RATIO};
 use framereg_core::{
-    Diagnostics, Estimator, Isometry3, Matrix3, PairMoments, Point3, Problem, ReflectionReport,
-    Registration, RegistrationError, ScaleModel, Translation3, TriangleGeometry, Vector3,
+    Estimator, Fit, Isometry3, Matrix3, MethodReport, PairMoments, Point3, Problem,
+    ReflectionReport, RegistrationError, Translation3, TriangleGeometry, Vector3,
 };
 
 /// Up to this many usable pairs, [`TripleChoice::BestConditioned`] scores every
@@ -283,11 +283,9 @@ impl Estimator for ThreePoint {
     /// [`RegistrationError::Degenerate`] naming the frame and the triple's pairs
     /// when the chosen triple is coincident or collinear even though the whole set
     /// is not.
-    fn estimate(&self, problem: &Problem<'_>) -> Result<Registration, RegistrationError> {
+    fn fit(&self, problem: &Problem<'_>) -> Result<Fit, RegistrationError> {
         problem.validate(self.min_pairs())?;
         let pairs = problem.pairs();
-        let moments = PairMoments::accumulate(pairs, problem.weights());
-        let mut diagnostics = Diagnostics::prefit(problem, &moments, ScaleModel::Rigid)?;
         let usable = (0..pairs.len())
             .filter(|&i| problem.weight(i) > 0.0)
             .count();
@@ -312,37 +310,29 @@ impl Estimator for ThreePoint {
             other => other,
         })?;
 
-        // The whole set may be well spread while the triple is not: say so once.
+        let mut fit = Fit::new(solution.target_from_source, 1.0).with_report(
+            MethodReport::ThreePoint(TriangleGeometry::of(indices, source)),
+        );
+        // The whole set may be well spread while the triple is not: say so (once:
+        // the rich estimate drops this when the pre-fit checks already warned).
         let ratios = [
             (Frame::Source, solution.source.collinearity_ratio()),
             (Frame::Target, solution.target.collinearity_ratio()),
         ];
         for (frame, ratio) in ratios {
-            let already_warned = diagnostics.warnings.iter().any(
-                |w| matches!(w, Warning::NearlyCollinear { frame: warned, .. } if *warned == frame),
-            );
-            if ratio < NEARLY_COLLINEAR_RATIO && !already_warned {
-                diagnostics
-                    .warnings
-                    .push(Warning::NearlyCollinear { frame, ratio });
+            if ratio < NEARLY_COLLINEAR_RATIO {
+                fit = fit.with_warning(Warning::NearlyCollinear { frame, ratio });
             }
         }
-        let reflection = if usable > 3 {
-            ReflectionReport::check(&moments.cross_covariance())
-        } else {
-            None
-        };
-        let diagnostics = diagnostics
-            .with_triangle(TriangleGeometry::of(indices, source))
-            .with_reflection(reflection);
-        Ok(Registration::new(
-            Self::NAME,
-            solution.target_from_source,
-            1.0,
-            pairs,
-            diagnostics,
-        )
-        .leaving_out_zero_weights(problem.weights()))
+        // The pairs beyond the triple only verify it; a least-squares fit of all
+        // of them that wants a reflection points at a mirrored frame.
+        if usable > 3 {
+            let moments = PairMoments::accumulate(pairs, problem.weights());
+            fit = fit
+                .with_reflection(ReflectionReport::check(&moments.cross_covariance()))
+                .with_moments(moments);
+        }
+        Ok(fit)
     }
 }
 

@@ -27,8 +27,8 @@
 //! and `scale = c` ([`Registration::similarity`](framereg_core::Registration::similarity)).
 
 use framereg_core::{
-    Diagnostics, Estimator, Isometry3, PairMoments, Point3, PointPair, Problem, Registration,
-    RegistrationError, ScaleModel, Translation3,
+    Estimator, Fit, Isometry3, PairMoments, Point3, PointPair, Problem, RegistrationError,
+    Translation3,
 };
 use serde::{Deserialize, Serialize};
 
@@ -108,20 +108,13 @@ impl Estimator for Umeyama {
         true
     }
 
-    fn estimate(&self, problem: &Problem<'_>) -> Result<Registration, RegistrationError> {
+    fn fit(&self, problem: &Problem<'_>) -> Result<Fit, RegistrationError> {
         problem.validate(self.min_pairs())?;
         let moments = accumulate_moments_with(problem.pairs(), problem.weights(), self.parallelism);
-        let diagnostics = Diagnostics::prefit(problem, &moments, ScaleModel::Similarity)?;
         let fit = fit_moments(&moments);
-        let diagnostics = diagnostics.with_reflection(fit.rotation.reflection());
-        Ok(Registration::new(
-            NAME,
-            fit.target_from_source,
-            fit.scale,
-            problem.pairs(),
-            diagnostics,
-        )
-        .leaving_out_zero_weights(problem.weights()))
+        Ok(Fit::new(fit.target_from_source, fit.scale)
+            .with_rotation_figures(fit.rotation.singular_values, fit.rotation.reflection())
+            .with_moments(moments))
     }
 }
 

@@ -55,7 +55,7 @@ fn finds_the_true_inliers_up_to_seventy_percent() {
 fn clean_data_exits_before_the_first_step() {
     let data = Contaminated::new(200, 0.0, 9);
     let registration = Gnc::default().estimate(&data.problem()).unwrap();
-    assert_eq!(registration.diagnostics.iterations, Some(0));
+    assert_eq!(registration.iterations(), Some(0));
     assert_eq!(registration.inlier_count(), 200);
     let (rotation, _) = distance(
         &registration.target_from_source,
@@ -88,13 +88,7 @@ fn running_out_of_iterations_keeps_the_best_estimate() {
         Err(RegistrationError::NotConverged { iterations, best }) => {
             assert_eq!(iterations, 3);
             assert_eq!(best.weights.as_ref().map(Vec::len), Some(300));
-            assert!(
-                best.diagnostics
-                    .termination
-                    .as_deref()
-                    .unwrap()
-                    .contains("max_iterations")
-            );
+            assert!(best.iteration().unwrap().detail.contains("max_iterations"));
         }
         other => panic!("expected NotConverged, got {other:?}"),
     }

@@ -40,7 +40,7 @@ fn cauchy_and_geman_mcclure_hold_up_to_thirty_percent() {
             );
             // The scale estimates the per-axis noise (over-estimating it as the
             // outliers push the median up the inliers' distribution).
-            let scale = registration.diagnostics.extra["scale"];
+            let scale = registration.extra()["scale"];
             assert!(
                 scale > 0.8 * NOISE && scale < 1.5 * NOISE,
                 "{kernel} at {ratio}: scale {scale}"
@@ -56,7 +56,7 @@ fn cauchy_and_geman_mcclure_hold_up_to_thirty_percent() {
                     );
                 }
             }
-            assert!(registration.diagnostics.iterations.unwrap() < 100);
+            assert!(registration.iterations().unwrap() < 100);
         }
     }
 }
@@ -66,7 +66,7 @@ fn a_fixed_scale_is_used_as_given() {
     let data = Contaminated::new(300, 0.2, 5);
     let fixed = Irls::new(IrlsParams::default().with_scale(Scale::Fixed(NOISE))).unwrap();
     let registration = fixed.estimate(&data.problem()).unwrap();
-    assert_eq!(registration.diagnostics.extra["scale"], NOISE);
+    assert_eq!(registration.extra()["scale"], NOISE);
     let (rotation, translation) = distance(
         &registration.target_from_source,
         &data.reference().target_from_source,
@@ -110,7 +110,7 @@ fn running_out_of_iterations_keeps_the_best_estimate() {
             assert_eq!(iterations, 1);
             assert_eq!(best.inliers.as_ref().map(Vec::len), Some(200));
             assert_eq!(best.weights.as_ref().map(Vec::len), Some(200));
-            assert_eq!(best.diagnostics.iterations, Some(1));
+            assert_eq!(best.iterations(), Some(1));
         }
         other => panic!("expected NotConverged, got {other:?}"),
     }

@@ -36,7 +36,7 @@ fn the_worst_residual_is_never_above_kabsch() {
                 minimax.max_residual(),
                 kabsch.max_residual()
             );
-            let start = minimax.diagnostics.extra["least_squares_worst_residual"];
+            let start = minimax.extra()["least_squares_worst_residual"];
             assert!(
                 (start - kabsch.max_residual()).abs() <= 1e-12 * start,
                 "{start}"
@@ -66,7 +66,7 @@ fn the_thousand_pair_sets_too() {
         let kabsch = Kabsch::new().estimate(&data.problem()).unwrap();
         assert!(minimax.max_residual() <= kabsch.max_residual(), "{ratio}");
         // Constraint generation kept the cone program small.
-        let active = minimax.diagnostics.extra["active_pairs"];
+        let active = minimax.extra()["active_pairs"];
         assert!(active < 200.0, "{ratio}: {active} active pairs");
     }
 }
@@ -201,7 +201,7 @@ fn weights_scale_the_residuals() {
         .filter(|&i| weights[i] > 0.0)
         .map(|i| weights[i].sqrt() * registration.residuals[i])
         .fold(0.0, f64::max);
-    assert!((worst_weighted - registration.diagnostics.extra["worst_residual"]).abs() < 1e-9);
+    assert!((worst_weighted - registration.extra()["worst_residual"]).abs() < 1e-9);
     assert!(registration.residuals[4] * 10.0 <= worst_weighted * (1.0 + 1e-9));
 }
 

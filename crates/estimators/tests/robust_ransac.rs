@@ -10,7 +10,7 @@ use framereg_core::testkit::conformance;
 use framereg_core::{Estimator, Problem, RegistrationError};
 use framereg_estimators::parallel::Parallelism;
 use framereg_estimators::registry::create;
-use framereg_estimators::robust::{MinimalSolver, Ransac, RansacParams};
+use framereg_estimators::robust::{MinimalMethod, Ransac, RansacParams};
 use framereg_estimators::{Horn, Kabsch};
 use robust_support::{Contaminated, distance};
 
@@ -18,7 +18,7 @@ use robust_support::{Contaminated, distance};
 fn conformance_with_each_minimal_solver() {
     conformance(&Ransac::default());
     conformance(
-        &Ransac::new(RansacParams::default().with_minimal_solver(MinimalSolver::ThreePoint))
+        &Ransac::new(RansacParams::default().with_minimal_solver(MinimalMethod::ThreePoint))
             .unwrap(),
     );
     conformance(&Ransac::new(RansacParams::default().with_exhaustive_limit(0)).unwrap());
@@ -48,10 +48,10 @@ fn finds_the_true_inliers_up_to_seventy_percent() {
             rotation < 1e-9 && translation < 1e-9,
             "{ratio}: {rotation:e} rad, {translation:e} mm"
         );
-        let hypotheses = registration.diagnostics.extra["hypotheses"];
+        let hypotheses = registration.iteration().unwrap().hypotheses.unwrap() as f64;
         println!(
             "outliers {ratio}: {hypotheses} hypotheses, {}",
-            registration.diagnostics.termination.as_deref().unwrap()
+            registration.iteration().unwrap().detail
         );
     }
 }
@@ -82,9 +82,10 @@ fn same_bits_on_any_number_of_threads() {
 fn small_sets_try_every_triple() {
     let data = Contaminated::new(20, 0.3, 21);
     let registration = Ransac::default().estimate(&data.problem()).unwrap();
-    let extra = &registration.diagnostics.extra;
+    let extra = registration.extra();
+    let hypotheses = registration.iteration().unwrap().hypotheses.unwrap();
     assert_eq!(extra["exhaustive"], 1.0);
-    assert_eq!(extra["hypotheses"], 1140.0); // C(20, 3)
+    assert_eq!(hypotheses, 1140); // C(20, 3)
     assert_eq!(
         registration.inliers.as_deref(),
         Some(data.inliers.as_slice())
@@ -97,7 +98,7 @@ fn small_sets_try_every_triple() {
     // With the limit below C(n, 3), it samples.
     let sampled = Ransac::new(RansacParams::default().with_exhaustive_limit(1000)).unwrap();
     let registration = sampled.estimate(&data.problem()).unwrap();
-    assert_eq!(registration.diagnostics.extra["exhaustive"], 0.0);
+    assert_eq!(registration.extra()["exhaustive"], 0.0);
     assert_eq!(
         registration.inliers.as_deref(),
         Some(data.inliers.as_slice())
@@ -108,17 +109,18 @@ fn small_sets_try_every_triple() {
 fn samples_are_screened_before_solving() {
     let data = Contaminated::new(1000, 0.5, 22);
     let registration = Ransac::default().estimate(&data.problem()).unwrap();
-    let extra = &registration.diagnostics.extra;
+    let extra = registration.extra();
+    let hypotheses = registration.iteration().unwrap().hypotheses.unwrap() as f64;
     let screened = extra["rejected_degenerate"] + extra["rejected_inconsistent"];
     // Seven samples in eight hold an outlier; nearly all of them fail the
     // rigid-invariant check.
-    assert!(screened >= 0.75 * extra["hypotheses"], "{extra:?}");
+    assert!(screened >= 0.75 * hypotheses, "{extra:?}");
     assert_eq!(
-        extra["hypotheses"],
+        hypotheses,
         screened + extra["scored_hypotheses"] + extra["bailed_out"] + extra["rejected_by_solver"]
     );
     assert!(extra["local_optimisations"] >= 1.0);
-    assert!(extra["required_hypotheses"] <= extra["hypotheses"]);
+    assert!(extra["required_hypotheses"] <= hypotheses);
 }
 
 #[test]
@@ -209,16 +211,10 @@ fn consensus_failures_are_typed() {
     match hasty.estimate(&data.problem()) {
         Err(RegistrationError::NotConverged { iterations, best }) => {
             assert_eq!(iterations, 40);
-            assert!(
-                best.diagnostics
-                    .termination
-                    .as_deref()
-                    .unwrap()
-                    .contains("max_iterations")
-            );
+            assert!(best.iteration().unwrap().detail.contains("max_iterations"));
             assert_eq!(best.inliers.as_ref().map(Vec::len), Some(1000));
         }
-        Ok(registration) => panic!("converged after {:?}", registration.diagnostics.iterations),
+        Ok(registration) => panic!("converged after {:?}", registration.iterations()),
         Err(other) => panic!("expected NotConverged, got {other:?}"),
     }
     // Confidence 1 runs the whole budget and is not an error.
@@ -229,7 +225,7 @@ fn consensus_failures_are_typed() {
     )
     .unwrap();
     let registration = thorough.estimate(&data.problem()).unwrap();
-    assert_eq!(registration.diagnostics.iterations, Some(100));
+    assert_eq!(registration.iterations(), Some(100));
 }
 
 #[test]

@@ -73,10 +73,7 @@ fn paper_short_and_long_hand_on_r2_are_recovered() {
             registration.matrix()
         );
         assert!(registration.max_residual() < 1e-12);
-        let triangle = registration
-            .diagnostics
-            .triangle
-            .expect("the triangle is reported");
+        let triangle = *registration.triangle().expect("the triangle is reported");
         assert_eq!(triangle.indices, [0, 1, 2]);
         assert!((triangle.smallest_angle_deg - 45.0).abs() < 1e-9);
         assert!((triangle.p3_distance_from_line - leg).abs() < 1e-9);
@@ -229,10 +226,7 @@ fn first_skips_zero_weight_pairs() {
     let problem = Problem::new(&pairs).with_weights(&weights);
     assert_eq!(TripleChoice::First.select(&problem), Some([0, 2, 3]));
     let registration = ThreePoint::new().estimate(&problem).unwrap();
-    assert_eq!(
-        registration.diagnostics.triangle.unwrap().indices,
-        [0, 2, 3]
-    );
+    assert_eq!(registration.triangle().copied().unwrap().indices, [0, 2, 3]);
     assert!(rotation_error(&registration.target_from_source, &truth) < 1e-14);
     assert!(
         (registration.residuals[1] - 50.0).abs() < 1e-9,
@@ -314,7 +308,7 @@ fn best_conditioned_beats_first_on_a_poor_first_triple() {
         );
         first_error += rotation_error(&first.target_from_source, &truth);
         best_error += rotation_error(&best.target_from_source, &truth);
-        let indices = best.diagnostics.triangle.unwrap().indices;
+        let indices = best.triangle().copied().unwrap().indices;
         assert!(
             !indices.contains(&2),
             "the 5 mm point is never chosen: {indices:?}"
@@ -415,8 +409,8 @@ fn best_conditioned_is_permutation_invariant() {
     let permuted = estimate(method, &reversed);
     let map = |[a, b, c]: [usize; 3]| [9 - a, 9 - b, 9 - c];
     assert_eq!(
-        map(permuted.diagnostics.triangle.unwrap().indices),
-        original.diagnostics.triangle.unwrap().indices
+        map(permuted.triangle().copied().unwrap().indices),
+        original.triangle().copied().unwrap().indices
     );
     assert!(rotation_error(&permuted.target_from_source, &original.target_from_source) < 1e-14);
 }

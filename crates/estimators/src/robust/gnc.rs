@@ -39,7 +39,10 @@
 //! so that it is exactly the fit an oracle would compute on the same set, and the
 //! result's `weights` are the final GNC weights.
 
-use framereg_core::{Diagnostics, Estimator, Problem, Registration, RegistrationError, ScaleModel};
+use framereg_core::{
+    Estimator, Fit, IterationReport, MethodReport, PrefitPolicy, Problem, RegistrationError,
+    Termination,
+};
 use serde::{Deserialize, Serialize};
 
 use super::common::{CentredPairs, base_weight, require_at_least, require_positive, weighted_fit};
@@ -298,14 +301,17 @@ impl Estimator for Gnc {
         3
     }
 
-    fn estimate(&self, problem: &Problem<'_>) -> Result<Registration, RegistrationError> {
+    fn prefit_policy(&self) -> PrefitPolicy {
+        PrefitPolicy::Robust
+    }
+
+    fn fit(&self, problem: &Problem<'_>) -> Result<Fit, RegistrationError> {
         let params = &self.params;
         problem.validate(self.min_pairs())?;
         let pairs = problem.pairs();
         let weights = problem.weights();
         let n = pairs.len();
         let moments = accumulate_moments_with(pairs, weights, Parallelism::Auto);
-        let diagnostics = Diagnostics::prefit_robust(problem, &moments, ScaleModel::Rigid)?;
         let c2 = params.noise_bound * params.noise_bound;
         let counts = |i: usize| base_weight(weights, i) > 0.0;
 
@@ -329,12 +335,14 @@ impl Estimator for Gnc {
         let mut iterations = 0;
         let mut converged = false;
         let mut termination = String::new();
+        let mut stop = Termination::IterationCap;
         let all_within = match params.surrogate {
             Surrogate::Tls => !(mu > 0.0 && mu.is_finite()),
             Surrogate::Gm => 2.0 * r2_max <= c2,
         };
         if all_within {
             converged = true;
+            stop = Termination::AlreadyOptimal;
             termination =
                 "every residual of the least-squares fit is within noise_bound/sqrt(2)".into();
         }
@@ -395,9 +403,11 @@ impl Estimator for Gnc {
                     // tiny μ every weight is near 0, which is not a decision).
                     if cost_settled {
                         converged = true;
+                        stop = Termination::Converged;
                         termination = format!("cost settled at mu = {mu:.4e}");
                     } else if undecided == 0 && ones >= 3 {
                         converged = true;
+                        stop = Termination::Converged;
                         termination = format!("weights binary at mu = {mu:.4e}");
                     }
                     mu *= params.mu_factor;
@@ -405,6 +415,7 @@ impl Estimator for Gnc {
                 Surrogate::Gm => {
                     if mu <= 1.0 && cost_settled {
                         converged = true;
+                        stop = Termination::Converged;
                         termination = "mu = 1 and the cost settled".into();
                     }
                     mu = (mu / params.mu_factor).max(1.0);
@@ -448,31 +459,21 @@ impl Estimator for Gnc {
                 }
             }
         }
-        let diagnostics = diagnostics
-            .with_reflection(reflection)
-            .with_iterations(iterations, termination)
-            .with_extra("noise_bound", params.noise_bound)
-            .with_extra(
-                "inliers",
-                mask.iter().filter(|&&inlier| inlier).count() as f64,
-            );
-        let diagnostics = if mu.is_finite() && mu > 0.0 {
-            diagnostics.with_extra("final_mu", mu)
+        let inliers = mask.iter().filter(|&&inlier| inlier).count();
+        let report = IterationReport::new(stop, termination, iterations)
+            .with_inliers(inliers)
+            .with_extra("noise_bound", params.noise_bound);
+        let report = if mu.is_finite() && mu > 0.0 {
+            report.with_extra("final_mu", mu)
         } else {
-            diagnostics
+            report
         };
-        let registration = Registration::new(NAME, current, 1.0, pairs, diagnostics)
+        Ok(Fit::new(current, 1.0)
+            .with_reflection(reflection)
+            .with_report(MethodReport::Iterative(report))
             .with_inliers(mask)
-            .leaving_out_zero_weights(weights)
-            .with_weights(gnc_weights);
-        if converged {
-            Ok(registration)
-        } else {
-            Err(RegistrationError::NotConverged {
-                iterations,
-                best: Box::new(registration),
-            })
-        }
+            .with_weights(gnc_weights)
+            .with_moments(moments))
     }
 }
 

@@ -35,8 +35,8 @@
 //! mask holds the pairs with `rᵢ ≤ inlier_bound · s`.
 
 use framereg_core::{
-    Diagnostics, Estimator, Isometry3, PointPair, Problem, Registration, RegistrationError,
-    ScaleModel,
+    Diagnostics, Estimator, Fit, Isometry3, IterationReport, MethodReport, PointPair, PrefitPolicy,
+    Problem, RegistrationError, Termination,
 };
 use serde::{Deserialize, Serialize};
 
@@ -348,18 +348,22 @@ impl Estimator for Irls {
         3
     }
 
-    fn estimate(&self, problem: &Problem<'_>) -> Result<Registration, RegistrationError> {
+    fn prefit_policy(&self) -> PrefitPolicy {
+        PrefitPolicy::Robust
+    }
+
+    fn fit(&self, problem: &Problem<'_>) -> Result<Fit, RegistrationError> {
         let params = &self.params;
         problem.validate(self.min_pairs())?;
         let pairs = problem.pairs();
         let weights = problem.weights();
         let moments = accumulate_moments_with(pairs, weights, Parallelism::Auto);
-        let diagnostics = Diagnostics::prefit_robust(problem, &moments, ScaleModel::Rigid)?;
         // The source's spread and centroid, without any blunders that the robust
-        // prefit went past (a source typed as 1e9 would make the motion test
+        // prefit goes past (a source typed as 1e9 would make the motion test
         // 1e5 times too lenient).
-        let spread = diagnostics.source.rms_spread;
-        let anchor = diagnostics.source.centroid;
+        let (source, _) = Diagnostics::geometries_as(problem, &moments, PrefitPolicy::Robust)?;
+        let spread = source.rms_spread;
+        let anchor = source.centroid;
         let floor = spread * f64::EPSILON;
         let kernel = params.kernel;
         let constant = params.constant();
@@ -428,35 +432,35 @@ impl Estimator for Irls {
             .enumerate()
             .map(|(i, &r)| base_weight(weights, i) * kernel.loss(r / scale, constant))
             .sum();
-        let termination = if converged {
-            format!(
-                "estimate moved {last_motion:.3e} < tolerance {:e}",
-                params.tolerance
+        let (termination, detail) = if converged {
+            (
+                Termination::Converged,
+                format!(
+                    "estimate moved {last_motion:.3e} < tolerance {:e}",
+                    params.tolerance
+                ),
             )
         } else {
-            format!(
-                "max_iterations {} reached; last move {last_motion:.3e} (tolerance {:e})",
-                params.max_iterations, params.tolerance
+            (
+                Termination::IterationCap,
+                format!(
+                    "max_iterations {} reached; last move {last_motion:.3e} (tolerance {:e})",
+                    params.max_iterations, params.tolerance
+                ),
             )
         };
-        let diagnostics = diagnostics
-            .with_reflection(reflection)
-            .with_iterations(iterations, termination)
+        let inliers = mask.iter().filter(|&&inlier| inlier).count();
+        let report = IterationReport::new(termination, detail, iterations)
+            .with_inliers(inliers)
             .with_extra("scale", scale)
             .with_extra("kernel_constant", constant)
             .with_extra("robust_cost", cost)
             .with_extra("last_motion", last_motion);
-        let registration = Registration::new(NAME, current, 1.0, pairs, diagnostics)
+        Ok(Fit::new(current, 1.0)
+            .with_reflection(reflection)
+            .with_report(MethodReport::Iterative(report))
             .with_inliers(mask)
-            .leaving_out_zero_weights(weights)
-            .with_weights(kernel_weights);
-        if converged {
-            Ok(registration)
-        } else {
-            Err(RegistrationError::NotConverged {
-                iterations,
-                best: Box::new(registration),
-            })
-        }
+            .with_weights(kernel_weights)
+            .with_moments(moments))
     }
 }

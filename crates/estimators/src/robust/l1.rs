@@ -16,11 +16,12 @@
 //! least-squares fit, `wᵢ / max(rᵢ, ε)`, scaled so that the largest is 1: pairs far
 //! from the fit have small weights. Every pair with a positive weight is an inlier.
 
-use framereg_core::{Estimator, Problem, Registration, RegistrationError};
+use framereg_core::metrics::residuals;
+use framereg_core::{Estimator, Fit, MethodReport, Problem, RegistrationError};
 use serde::{Deserialize, Serialize};
 
 use super::common::base_weight;
-use super::socp::{Objective, Refined, SocpParams, converged_or_best, refine_problem};
+use super::socp::{Objective, Refined, SocpParams, refine_problem};
 
 /// The registry name of [`L1`].
 pub const NAME: &str = "l1";
@@ -84,23 +85,22 @@ impl Estimator for L1 {
         3
     }
 
-    fn estimate(&self, problem: &Problem<'_>) -> Result<Registration, RegistrationError> {
+    fn fit(&self, problem: &Problem<'_>) -> Result<Fit, RegistrationError> {
         let Refined {
-            diagnostics,
+            fit,
+            report,
             outcome,
             mask,
+            source_spread,
         } = refine_problem(problem, self.min_pairs(), Objective::Sum, &self.params)?;
         let (pairs, weights) = (problem.pairs(), problem.weights());
-        let floor = diagnostics.source.rms_spread * 1e-9;
-        let diagnostics = diagnostics
+        let floor = source_spread * 1e-9;
+        let report = report
             .with_extra("mean_residual", outcome.objective)
             .with_extra("least_squares_mean_residual", outcome.start_objective);
-        let registration =
-            Registration::new(NAME, outcome.target_from_source, 1.0, pairs, diagnostics);
         // The IRLS weights whose weighted least squares has this fit as its fixed
         // point: wᵢ / ‖eᵢ‖, scaled to a largest weight of 1.
-        let mut reweighting: Vec<f64> = registration
-            .residuals
+        let mut reweighting: Vec<f64> = residuals(&fit.target_from_source, 1.0, pairs)
             .iter()
             .enumerate()
             .map(|(i, &r)| base_weight(weights, i) / r.max(floor))
@@ -109,10 +109,9 @@ impl Estimator for L1 {
         if largest > 0.0 {
             reweighting.iter_mut().for_each(|w| *w /= largest);
         }
-        let registration = registration
+        Ok(fit
+            .with_report(MethodReport::Iterative(report))
             .with_inliers(mask)
-            .leaving_out_zero_weights(weights)
-            .with_weights(reweighting);
-        converged_or_best(registration, &outcome)
+            .with_weights(reweighting))
     }
 }

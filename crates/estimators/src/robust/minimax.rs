@@ -21,10 +21,10 @@
 //! moves). Every pair with a positive weight is an inlier: minimax trusts them
 //! all, which is why it belongs after outlier rejection, not instead of it.
 
-use framereg_core::{Estimator, Problem, Registration, RegistrationError};
+use framereg_core::{Estimator, Fit, MethodReport, Problem, RegistrationError};
 use serde::{Deserialize, Serialize};
 
-use super::socp::{Objective, Refined, SocpParams, converged_or_best, refine_problem};
+use super::socp::{Objective, Refined, SocpParams, refine_problem};
 
 /// The registry name of [`Minimax`].
 pub const NAME: &str = "minimax";
@@ -89,13 +89,14 @@ impl Estimator for Minimax {
         3
     }
 
-    fn estimate(&self, problem: &Problem<'_>) -> Result<Registration, RegistrationError> {
+    fn fit(&self, problem: &Problem<'_>) -> Result<Fit, RegistrationError> {
         let Refined {
-            diagnostics,
+            fit,
+            report,
             outcome,
             mask,
+            ..
         } = refine_problem(problem, self.min_pairs(), Objective::Worst, &self.params)?;
-        let pairs = problem.pairs();
         let support = outcome.multipliers.clone().unwrap_or_else(|| {
             // Solved nothing (an exact start): every pair holds the worst residual.
             let count = mask.iter().filter(|&&m| m).count().max(1) as f64;
@@ -103,7 +104,7 @@ impl Estimator for Minimax {
                 .map(|&m| if m { 1.0 / count } else { 0.0 })
                 .collect()
         });
-        let diagnostics = diagnostics
+        let report = report
             .with_extra("worst_residual", outcome.objective)
             .with_extra("least_squares_worst_residual", outcome.start_objective)
             .with_extra("active_pairs", outcome.active as f64)
@@ -111,11 +112,9 @@ impl Estimator for Minimax {
                 "support",
                 support.iter().filter(|&&z| z > 1e-6).count() as f64,
             );
-        let registration =
-            Registration::new(NAME, outcome.target_from_source, 1.0, pairs, diagnostics)
-                .with_inliers(mask)
-                .leaving_out_zero_weights(problem.weights())
-                .with_weights(support);
-        converged_or_best(registration, &outcome)
+        Ok(fit
+            .with_report(MethodReport::Iterative(report))
+            .with_inliers(mask)
+            .with_weights(support))
     }
 }

@@ -88,5 +88,5 @@ pub use irls::{Irls, IrlsParams, Scale};
 pub use kernels::Kernel;
 pub use l1::L1;
 pub use minimax::Minimax;
-pub use ransac::{MinimalSolver, Ransac, RansacParams};
+pub use ransac::{MinimalMethod, Ransac, RansacParams};
 pub use socp::SocpParams;

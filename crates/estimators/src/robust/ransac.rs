@@ -22,9 +22,9 @@
 //!    `ScaleInliersSelector` and Open3D's edge-length checker). At 50 % outliers
 //!    seven samples in eight contain an outlier and most are rejected here, for
 //!    six square roots each.
-//! 3. **Minimal solve** of a surviving sample: [`MinimalSolver::Kabsch`] on the
+//! 3. **Minimal solve** of a surviving sample: [`MinimalMethod::Kabsch`] on the
 //!    three pairs (the default: symmetric in the three, the noise averaged) or the
-//!    paper's [`MinimalSolver::ThreePoint`] frame construction, or any
+//!    paper's [`MinimalMethod::ThreePoint`] frame construction, or any
 //!    `dyn Estimator` ([`Ransac::with_minimal_estimator`]).
 //! 4. **MSAC scoring** (Torr & Zisserman 2000): the cost `Σ min(rᵢ², τ²)`, lower
 //!    is better; a hypothesis whose running cost exceeds the best so far stops
@@ -61,18 +61,18 @@
 use std::sync::Arc;
 
 use framereg_core::{
-    Diagnostics, Estimator, Isometry3, PointPair, Problem, Registration, RegistrationError,
-    ScaleModel,
+    Diagnostics, Estimator, Fit, Isometry3, IterationReport, MethodReport, PairMoments, PointPair,
+    PrefitPolicy, Problem, RegistrationError, Termination,
 };
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::common::{base_weight, require_at_least, require_positive, subset, weighted_fit};
+use super::common::{base_weight, require_at_least, require_positive, subset};
 use super::sampler::{Xoshiro256StarStar, sample_triple, triple_from_rank, triples};
 use super::scoring::{CompactModel, MsacScore, Role, Scorer};
-use crate::kabsch::{RigidFit, kabsch_into};
-use crate::parallel::{Parallelism, accumulate_moments_with};
-use crate::{Kabsch, ThreePoint, three_point_transform};
+use crate::parallel::Parallelism;
+use crate::solver::{EstimatorSolver, MinimalSolver, WeightedSolver};
+use crate::{Kabsch, ThreePoint};
 
 /// The registry name of [`Ransac`].
 pub const NAME: &str = "ransac";
@@ -95,7 +95,7 @@ pub const PARALLEL_PAIRS: usize = crate::parallel::PARALLEL_CROSSOVER;
 /// The solver a hypothesis is computed with from its three pairs.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
-pub enum MinimalSolver {
+pub enum MinimalMethod {
     /// [`Kabsch`] on the three pairs: the least-squares fit, symmetric in them.
     #[default]
     Kabsch,
@@ -142,8 +142,8 @@ pub struct RansacParams {
     /// Indices of pairs known to be good (e.g. reference seats): always inliers,
     /// their residual counted in full. Default none.
     pub known_inliers: Vec<usize>,
-    /// How hypotheses are solved. Default [`MinimalSolver::Kabsch`].
-    pub minimal_solver: MinimalSolver,
+    /// How hypotheses are solved. Default [`MinimalMethod::Kabsch`].
+    pub minimal_solver: MinimalMethod,
     /// Whether hypotheses may be evaluated on the rayon pool (same bits either way).
     /// Default [`Parallelism::Auto`]: parallel from [`PARALLEL_PAIRS`] pairs.
     pub parallelism: Parallelism,
@@ -160,7 +160,7 @@ impl Default for RansacParams {
             min_inliers: 3,
             exhaustive_limit: 5000,
             known_inliers: Vec::new(),
-            minimal_solver: MinimalSolver::Kabsch,
+            minimal_solver: MinimalMethod::Kabsch,
             parallelism: Parallelism::Auto,
         }
     }
@@ -226,7 +226,7 @@ impl RansacParams {
 
     /// The same parameters with another [`minimal_solver`](Self::minimal_solver).
     #[must_use]
-    pub fn with_minimal_solver(mut self, minimal_solver: MinimalSolver) -> Self {
+    pub fn with_minimal_solver(mut self, minimal_solver: MinimalMethod) -> Self {
         self.minimal_solver = minimal_solver;
         self
     }
@@ -253,32 +253,6 @@ impl RansacParams {
         require_at_least("max-iterations", self.max_iterations, 1)?;
         require_at_least("min-inliers", self.min_inliers, 3)?;
         Ok(())
-    }
-}
-
-/// Where a hypothesis solver or the refit comes from.
-#[derive(Debug, Clone)]
-enum Slot {
-    /// The built-in Kabsch kernel (allocation-free hot path).
-    Kabsch,
-    /// The built-in 3-point construction.
-    ThreePoint,
-    /// Any estimator, called through the trait.
-    Custom(Arc<dyn Estimator>),
-}
-
-static KABSCH: Kabsch = Kabsch {
-    parallelism: Parallelism::Auto,
-};
-static THREE_POINT: ThreePoint = ThreePoint::new();
-
-impl Slot {
-    fn estimator(&self) -> &dyn Estimator {
-        match self {
-            Slot::Kabsch => &KABSCH,
-            Slot::ThreePoint => &THREE_POINT,
-            Slot::Custom(estimator) => estimator.as_ref(),
-        }
     }
 }
 
@@ -310,17 +284,25 @@ impl Slot {
 #[derive(Debug, Clone)]
 pub struct Ransac {
     params: RansacParams,
-    minimal: Slot,
-    refit: Slot,
+    minimal: Arc<dyn MinimalSolver>,
+    refit: Arc<dyn WeightedSolver>,
 }
 
 impl Default for Ransac {
     fn default() -> Self {
         Self {
             params: RansacParams::default(),
-            minimal: Slot::Kabsch,
-            refit: Slot::Kabsch,
+            minimal: Arc::new(Kabsch::new()),
+            refit: Arc::new(Kabsch::new()),
         }
+    }
+}
+
+/// The built-in minimal solver `method` names.
+fn minimal_solver_for(method: MinimalMethod) -> Arc<dyn MinimalSolver> {
+    match method {
+        MinimalMethod::Kabsch => Arc::new(Kabsch::new()),
+        MinimalMethod::ThreePoint => Arc::new(ThreePoint::new()),
     }
 }
 
@@ -333,42 +315,39 @@ impl Ransac {
     ///
     /// ```
     /// use framereg_core::Estimator;
-    /// use framereg_estimators::robust::{MinimalSolver, Ransac, RansacParams};
-    /// let ransac = Ransac::new(RansacParams::default().with_minimal_solver(MinimalSolver::ThreePoint))?;
+    /// use framereg_estimators::robust::{MinimalMethod, Ransac, RansacParams};
+    /// let ransac = Ransac::new(RansacParams::default().with_minimal_solver(MinimalMethod::ThreePoint))?;
     /// assert_eq!((ransac.name(), ransac.min_pairs()), ("ransac", 3));
-    /// assert_eq!(ransac.minimal_estimator().name(), "three-point");
+    /// assert_eq!(ransac.minimal_solver().name(), "three-point");
     /// assert!(Ransac::new(RansacParams::default().with_confidence(1.5)).is_err());
     /// # Ok::<(), framereg_core::RegistrationError>(())
     /// ```
     pub fn new(params: RansacParams) -> Result<Self, RegistrationError> {
         params.validate()?;
-        let minimal = match params.minimal_solver {
-            MinimalSolver::Kabsch => Slot::Kabsch,
-            MinimalSolver::ThreePoint => Slot::ThreePoint,
-        };
         Ok(Self {
+            minimal: minimal_solver_for(params.minimal_solver),
             params,
-            minimal,
-            refit: Slot::Kabsch,
+            refit: Arc::new(Kabsch::new()),
         })
     }
 
-    /// The same method computing hypotheses with any estimator (called on three
-    /// pairs; a sample it rejects with an error is skipped).
+    /// The same method computing hypotheses with any estimator (called through
+    /// [`EstimatorSolver`] on three pairs; a sample it rejects with an error is
+    /// skipped).
     ///
     /// # Errors
     /// [`RegistrationError::InvalidParameter`] when the estimator needs more than
-    /// three pairs.
+    /// three pairs or estimates a scale.
     ///
     /// ```
     /// use std::sync::Arc;
     /// use framereg_estimators::{Horn, robust::Ransac};
     /// let ransac = Ransac::default().with_minimal_estimator(Arc::new(Horn::new()))?;
-    /// assert_eq!(ransac.minimal_estimator().name(), "horn");
+    /// assert_eq!(ransac.minimal_solver().name(), "horn");
     /// # Ok::<(), framereg_core::RegistrationError>(())
     /// ```
     pub fn with_minimal_estimator(
-        mut self,
+        self,
         estimator: Arc<dyn Estimator>,
     ) -> Result<Self, RegistrationError> {
         if estimator.min_pairs() > 3 {
@@ -381,21 +360,42 @@ impl Ransac {
                 ),
             ));
         }
-        if estimator.estimates_scale() {
+        self.with_minimal_solver(Arc::new(EstimatorSolver::new(estimator)))
+    }
+
+    /// The same method computing hypotheses with any [`MinimalSolver`]; it must be
+    /// rigid.
+    ///
+    /// # Errors
+    /// [`RegistrationError::InvalidParameter`] when the solver estimates a scale.
+    ///
+    /// ```
+    /// use std::sync::Arc;
+    /// use framereg_estimators::{ThreePoint, Umeyama, robust::Ransac};
+    /// let ransac = Ransac::default().with_minimal_solver(Arc::new(ThreePoint::new()))?;
+    /// assert_eq!(ransac.minimal_solver().name(), "three-point");
+    /// assert!(Ransac::default().with_minimal_solver(Arc::new(Umeyama::new())).is_err());
+    /// # Ok::<(), framereg_core::RegistrationError>(())
+    /// ```
+    pub fn with_minimal_solver(
+        mut self,
+        solver: Arc<dyn MinimalSolver>,
+    ) -> Result<Self, RegistrationError> {
+        if solver.estimates_scale() {
             return Err(RegistrationError::invalid_parameter(
                 "minimal",
                 format!(
                     "`{}` estimates a scale; RANSAC here is rigid",
-                    estimator.name()
+                    solver.name()
                 ),
             ));
         }
-        self.minimal = Slot::Custom(estimator);
+        self.minimal = solver;
         Ok(self)
     }
 
     /// The same method with another estimator for the final (and local) refits on
-    /// the inliers; it must be rigid.
+    /// the inliers (called through [`EstimatorSolver`]); it must be rigid.
     ///
     /// # Errors
     /// [`RegistrationError::InvalidParameter`] when the estimator estimates a scale.
@@ -404,23 +404,43 @@ impl Ransac {
     /// use std::sync::Arc;
     /// use framereg_estimators::{Horn, robust::Ransac};
     /// let ransac = Ransac::default().with_refit_estimator(Arc::new(Horn::new()))?;
-    /// assert_eq!(ransac.refit_estimator().name(), "horn");
+    /// assert_eq!(ransac.refit_solver().name(), "horn");
     /// # Ok::<(), framereg_core::RegistrationError>(())
     /// ```
     pub fn with_refit_estimator(
-        mut self,
+        self,
         estimator: Arc<dyn Estimator>,
     ) -> Result<Self, RegistrationError> {
-        if estimator.estimates_scale() {
+        self.with_refit_solver(Arc::new(EstimatorSolver::new(estimator)))
+    }
+
+    /// The same method with any [`WeightedSolver`] for the final (and local)
+    /// refits on the inliers; it must be rigid.
+    ///
+    /// # Errors
+    /// [`RegistrationError::InvalidParameter`] when the solver estimates a scale.
+    ///
+    /// ```
+    /// use std::sync::Arc;
+    /// use framereg_estimators::{Horn, robust::Ransac};
+    /// let ransac = Ransac::default().with_refit_solver(Arc::new(Horn::new()))?;
+    /// assert_eq!(ransac.refit_solver().name(), "horn");
+    /// # Ok::<(), framereg_core::RegistrationError>(())
+    /// ```
+    pub fn with_refit_solver(
+        mut self,
+        solver: Arc<dyn WeightedSolver>,
+    ) -> Result<Self, RegistrationError> {
+        if solver.estimates_scale() {
             return Err(RegistrationError::invalid_parameter(
                 "refit",
                 format!(
                     "`{}` estimates a scale; RANSAC here is rigid",
-                    estimator.name()
+                    solver.name()
                 ),
             ));
         }
-        self.refit = Slot::Custom(estimator);
+        self.refit = solver;
         Ok(self)
     }
 
@@ -429,14 +449,14 @@ impl Ransac {
         &self.params
     }
 
-    /// The estimator hypotheses are computed with.
-    pub fn minimal_estimator(&self) -> &dyn Estimator {
-        self.minimal.estimator()
+    /// The solver hypotheses are computed with.
+    pub fn minimal_solver(&self) -> &dyn MinimalSolver {
+        self.minimal.as_ref()
     }
 
-    /// The estimator of the refits on the inliers.
-    pub fn refit_estimator(&self) -> &dyn Estimator {
-        self.refit.estimator()
+    /// The solver of the refits on the inliers.
+    pub fn refit_solver(&self) -> &dyn WeightedSolver {
+        self.refit.as_ref()
     }
 }
 
@@ -506,9 +526,10 @@ impl Ransac {
         if !is_rigidly_consistent(&sample, tau) {
             return Outcome::Inconsistent;
         }
-        let Some(target_from_source) = self.solve_minimal(&sample, context.seed ^ index) else {
+        let Some(hypothesis) = self.minimal.solve_minimal(&sample) else {
             return Outcome::SolverFailed;
         };
+        let target_from_source = hypothesis.target_from_source;
         match context
             .scorer
             .score(&CompactModel::new(&target_from_source), bail_out)
@@ -516,28 +537,6 @@ impl Ransac {
             Some(score) => Outcome::Scored(target_from_source, score),
             None => Outcome::BailedOut,
         }
-    }
-
-    fn solve_minimal(&self, sample: &[PointPair; 3], seed: u64) -> Option<Isometry3> {
-        let solution = match &self.minimal {
-            Slot::Kabsch => {
-                let mut fit = RigidFit::identity();
-                kabsch_into(sample, None, &mut fit);
-                fit.target_from_source
-            }
-            Slot::ThreePoint => three_point_transform(
-                [sample[0].source, sample[1].source, sample[2].source],
-                [sample[0].target, sample[1].target, sample[2].target],
-            )
-            .ok()?,
-            Slot::Custom(estimator) => {
-                estimator
-                    .estimate(&Problem::new(sample).with_seed(seed))
-                    .ok()?
-                    .target_from_source
-            }
-        };
-        is_finite(&solution).then_some(solution)
     }
 
     /// A least-squares refit on the inliers of `model` for local optimisation, or
@@ -553,25 +552,14 @@ impl Ransac {
         if count < 3 {
             return None;
         }
-        match &self.refit {
-            Slot::Kabsch => {
-                let masked: Vec<f64> = mask
-                    .iter()
-                    .enumerate()
-                    .map(|(i, &inlier)| if inlier { base_weight(weights, i) } else { 0.0 })
-                    .collect();
-                weighted_fit(context.pairs, &masked).map(|fit| fit.target_from_source)
-            }
-            slot => {
-                let (pairs, chosen_weights) = subset(context.pairs, weights, mask);
-                let mut problem = Problem::new(&pairs).with_seed(context.seed);
-                if let Some(w) = chosen_weights.as_deref() {
-                    problem = problem.with_weights(w);
-                }
-                let fit = slot.estimator().estimate(&problem).ok()?;
-                is_finite(&fit.target_from_source).then_some(fit.target_from_source)
-            }
-        }
+        let masked: Vec<f64> = mask
+            .iter()
+            .enumerate()
+            .map(|(i, &inlier)| if inlier { base_weight(weights, i) } else { 0.0 })
+            .collect();
+        self.refit
+            .solve_weighted(context.pairs, Some(&masked))
+            .map(|fit| fit.target_from_source)
     }
 
     /// Local optimisation from `start`: refit on the inliers and re-score while the
@@ -623,7 +611,7 @@ struct Search {
 
 /// The final refit and the inlier set it used.
 struct Refit {
-    fitted: Registration,
+    fitted: Fit,
     mask: Vec<bool>,
     rounds: usize,
 }
@@ -721,7 +709,17 @@ impl Ransac {
             }
             let (chosen, chosen_weights) = subset(pairs, weights, &mask);
             let refit_problem = problem.with_pairs(&chosen, chosen_weights.as_deref());
-            let fitted = self.refit.estimator().estimate(&refit_problem)?;
+            // The inliers alone may be coincident or collinear although the whole
+            // set is not: that is an error, not a fit.
+            let moments = PairMoments::accumulate(&chosen, chosen_weights.as_deref());
+            Diagnostics::geometries_as(&refit_problem, &moments, PrefitPolicy::Strict)?;
+            let fitted = self
+                .refit
+                .solve_weighted(&chosen, chosen_weights.as_deref())
+                .ok_or(RegistrationError::NoConsensus {
+                    best_inliers: count,
+                    required: required_inliers,
+                })?;
             rounds += 1;
             let fitted_mask = mask.clone();
             count = context
@@ -761,11 +759,6 @@ fn is_rigidly_consistent(sample: &[PointPair; 3], tolerance: f64) -> bool {
         (source - target).abs() <= tolerance
     };
     side(0, 1) && side(0, 2) && side(1, 2)
-}
-
-fn is_finite(isometry: &Isometry3) -> bool {
-    isometry.translation.vector.iter().all(|x| x.is_finite())
-        && isometry.rotation.coords.iter().all(|x| x.is_finite())
 }
 
 /// The hypotheses needed to draw an all-inlier sample with confidence `p` when
@@ -809,7 +802,11 @@ impl Estimator for Ransac {
         3
     }
 
-    fn estimate(&self, problem: &Problem<'_>) -> Result<Registration, RegistrationError> {
+    fn prefit_policy(&self) -> PrefitPolicy {
+        PrefitPolicy::Robust
+    }
+
+    fn fit(&self, problem: &Problem<'_>) -> Result<Fit, RegistrationError> {
         let params = &self.params;
         problem.validate(self.min_pairs())?;
         let pairs = problem.pairs();
@@ -829,9 +826,6 @@ impl Estimator for Ransac {
                 ));
             }
         }
-        let moments = accumulate_moments_with(pairs, weights, Parallelism::Auto);
-        let diagnostics = Diagnostics::prefit_robust(problem, &moments, ScaleModel::Rigid)?;
-
         let roles: Option<Vec<Role>> = (weights.is_some() || !params.known_inliers.is_empty())
             .then(|| {
                 let mut roles: Vec<Role> = (0..n)
@@ -897,22 +891,30 @@ impl Estimator for Ransac {
 
         let inlier_count = fitted_mask.iter().filter(|&&inlier| inlier).count();
         let reached = counters.hypotheses >= required;
-        let converged = exhaustive || reached || params.confidence >= 1.0;
-        let termination = if exhaustive {
-            format!(
-                "exhaustive: all {all_triples} triples of {} usable pairs tried",
-                usable.len()
+        let (stop, termination) = if exhaustive {
+            (
+                Termination::Exhausted,
+                format!(
+                    "exhaustive: all {all_triples} triples of {} usable pairs tried",
+                    usable.len()
+                ),
             )
         } else if params.confidence >= 1.0 {
-            format!("confidence 1: all {} hypotheses drawn", counters.hypotheses)
+            (
+                Termination::ConfidenceReached,
+                format!("confidence 1: all {} hypotheses drawn", counters.hypotheses),
+            )
         } else if reached {
-            format!(
-                "confidence {} reached after {} hypotheses ({} needed for {} inliers of {})",
-                params.confidence,
-                counters.hypotheses,
-                required,
-                best.score.inliers,
-                usable.len()
+            (
+                Termination::ConfidenceReached,
+                format!(
+                    "confidence {} reached after {} hypotheses ({} needed for {} inliers of {})",
+                    params.confidence,
+                    counters.hypotheses,
+                    required,
+                    best.score.inliers,
+                    usable.len()
+                ),
             )
         } else {
             let needed = if required == u64::MAX {
@@ -920,13 +922,16 @@ impl Estimator for Ransac {
             } else {
                 required.to_string()
             };
-            format!(
-                "max_iterations {} reached before confidence {} ({needed} hypotheses needed for {} \
-                 inliers of {})",
-                params.max_iterations,
-                params.confidence,
-                best.score.inliers,
-                usable.len()
+            (
+                Termination::IterationCap,
+                format!(
+                    "max_iterations {} reached before confidence {} ({needed} hypotheses needed \
+                     for {} inliers of {})",
+                    params.max_iterations,
+                    params.confidence,
+                    best.score.inliers,
+                    usable.len()
+                ),
             )
         };
         let final_weights: Vec<f64> = fitted_mask
@@ -941,10 +946,9 @@ impl Estimator for Ransac {
                 f64::INFINITY,
             )
             .map_or(f64::NAN, |s| s.cost);
-        let diagnostics = diagnostics
-            .with_reflection(fitted.diagnostics.reflection)
-            .with_iterations(counters.hypotheses as usize, termination)
-            .with_extra("hypotheses", counters.hypotheses as f64)
+        let report = IterationReport::new(stop, termination, counters.hypotheses as usize)
+            .with_hypotheses(counters.hypotheses)
+            .with_inliers(inlier_count)
             .with_extra("scored_hypotheses", counters.scored as f64)
             .with_extra("rejected_degenerate", counters.degenerate as f64)
             .with_extra("rejected_inconsistent", counters.inconsistent as f64)
@@ -958,24 +962,16 @@ impl Estimator for Ransac {
             .with_extra("inlier_ratio", inlier_count as f64 / usable.len() as f64)
             .with_extra("msac_cost", final_score);
         // Unknown (no model with three inliers yet) is left out rather than infinite,
-        // so that the diagnostics stay finite and round-trip through JSON.
-        let diagnostics = match (exhaustive, required) {
-            (true, _) => diagnostics.with_extra("required_hypotheses", all_triples as f64),
-            (false, u64::MAX) => diagnostics,
-            (false, required) => diagnostics.with_extra("required_hypotheses", required as f64),
+        // so that the report stays finite and round-trips through JSON.
+        let report = match (exhaustive, required) {
+            (true, _) => report.with_extra("required_hypotheses", all_triples as f64),
+            (false, u64::MAX) => report,
+            (false, required) => report.with_extra("required_hypotheses", required as f64),
         };
-        let registration =
-            Registration::new(NAME, fitted.target_from_source, 1.0, pairs, diagnostics)
-                .with_inliers(fitted_mask)
-                .leaving_out_zero_weights(weights)
-                .with_weights(final_weights);
-        if converged {
-            Ok(registration)
-        } else {
-            Err(RegistrationError::NotConverged {
-                iterations: counters.hypotheses as usize,
-                best: Box::new(registration),
-            })
-        }
+        Ok(Fit::new(fitted.target_from_source, 1.0)
+            .with_reflection(fitted.reflection)
+            .with_report(MethodReport::Iterative(report))
+            .with_inliers(fitted_mask)
+            .with_weights(final_weights))
     }
 }

@@ -148,7 +148,9 @@ pub(crate) struct Outcome {
     pub accepted: usize,
     /// Solves clarabel did not finish (`Solved` or `AlmostSolved`).
     pub solver_failures: usize,
-    pub converged: bool,
+    /// Why the scheme stopped.
+    pub stop: framereg_core::Termination,
+    /// The same in words, with the numbers.
     pub termination: String,
     /// The final trust radius (radians).
     pub trust_radius: f64,
@@ -447,8 +449,10 @@ pub(crate) fn refine(
     let mut multipliers: Option<Vec<f64>> = None;
     let mut converged = false;
     let mut termination = String::new();
+    let mut stop = framereg_core::Termination::IterationCap;
     if value <= EXACT {
         converged = true;
+        stop = framereg_core::Termination::AlreadyOptimal;
         termination = "the start fits every pair to rounding".into();
     }
     let mut active: Vec<usize> = match objective {
@@ -467,6 +471,7 @@ pub(crate) fn refine(
             radius *= 0.25;
             if radius < SMALLEST_RADIUS {
                 converged = true;
+                stop = framereg_core::Termination::Stalled;
                 termination = "the cone solver could not improve the estimate further".into();
             }
             continue;
@@ -498,6 +503,7 @@ pub(crate) fn refine(
         let predicted = value - step.model;
         if predicted <= settings.tolerance * value {
             converged = true;
+            stop = framereg_core::Termination::Converged;
             termination = format!(
                 "the linearised problem predicts a relative decrease of {:.2e} (tolerance {:e})",
                 (predicted / value).max(0.0),
@@ -522,6 +528,7 @@ pub(crate) fn refine(
             multipliers = step_multipliers;
             if actual <= settings.tolerance * previous && !bounded {
                 converged = true;
+                stop = framereg_core::Termination::Converged;
                 termination = format!(
                     "the objective fell by a relative {:.2e} (tolerance {:e})",
                     actual / previous,
@@ -536,6 +543,7 @@ pub(crate) fn refine(
         }
         if !converged && radius < SMALLEST_RADIUS {
             converged = true;
+            stop = framereg_core::Termination::Stalled;
             termination = "the trust region collapsed: no step improves the objective".into();
         }
     }
@@ -558,7 +566,7 @@ pub(crate) fn refine(
         active: active.len(),
         accepted,
         solver_failures,
-        converged,
+        stop,
         termination,
         trust_radius: radius,
         multipliers: full_multipliers,
@@ -566,16 +574,19 @@ pub(crate) fn refine(
 }
 
 /// What [`Minimax`](super::Minimax) and [`L1`](super::L1) share around [`refine`]:
-/// validation, the pre-fit checks, the Kabsch start, the scheme, and the
-/// diagnostics every SOCP result carries.
+/// validation, the Kabsch start, the scheme, and the report every SOCP fit carries.
 pub(crate) struct Refined {
-    /// Pre-fit diagnostics plus the reflection, iterations and the figures common
-    /// to both methods.
-    pub diagnostics: framereg_core::Diagnostics,
+    /// The Kabsch start's moments, reflection and the figures common to both
+    /// methods (the fit still to be given its inliers and weights).
+    pub fit: framereg_core::Fit,
+    /// The report of the scheme, to which each method adds its figures.
+    pub report: framereg_core::IterationReport,
     /// What the scheme found.
     pub outcome: Outcome,
     /// The pairs that took part (positive weight), input order.
     pub mask: Vec<bool>,
+    /// The source points' RMS spread (of the pairs that take part).
+    pub source_spread: f64,
 }
 
 /// Validates `problem`, starts from Kabsch and runs [`refine`] for `objective`.
@@ -587,12 +598,11 @@ pub(crate) fn refine_problem(
 ) -> Result<Refined, framereg_core::RegistrationError> {
     use crate::kabsch::fit_moments;
     use crate::parallel::{Parallelism, accumulate_moments_with};
-    use framereg_core::{Diagnostics, ScaleModel};
+    use framereg_core::{Fit, IterationReport, PointSetGeometry};
 
     problem.validate(min_pairs)?;
     let (pairs, weights) = (problem.pairs(), problem.weights());
     let moments = accumulate_moments_with(pairs, weights, Parallelism::Auto);
-    let diagnostics = Diagnostics::prefit(problem, &moments, ScaleModel::Rigid)?;
     let start = fit_moments(&moments);
     let outcome = refine(
         pairs,
@@ -604,31 +614,25 @@ pub(crate) fn refine_problem(
     let mask = (0..pairs.len())
         .map(|i| base_weight(weights, i) > 0.0)
         .collect();
-    let diagnostics = diagnostics
-        .with_reflection(start.rotation.reflection())
-        .with_iterations(outcome.steps, outcome.termination.clone())
+    let report = IterationReport::new(outcome.stop, outcome.termination.clone(), outcome.steps)
         .with_extra("cone_programs", outcome.solves as f64)
         .with_extra("accepted_steps", outcome.accepted as f64)
         .with_extra("solver_failures", outcome.solver_failures as f64)
         .with_extra("trust_radius", outcome.trust_radius);
+    let source_spread = PointSetGeometry::from_scatter(
+        moments.source_centroid(),
+        &moments.source_scatter(),
+        moments.weight_sum,
+    )
+    .rms_spread;
+    let fit = Fit::new(outcome.target_from_source, 1.0)
+        .with_reflection(start.rotation.reflection())
+        .with_moments(moments);
     Ok(Refined {
-        diagnostics,
+        fit,
+        report,
         outcome,
         mask,
+        source_spread,
     })
-}
-
-/// `Ok` when the scheme converged, else `NotConverged` carrying the registration.
-pub(crate) fn converged_or_best(
-    registration: framereg_core::Registration,
-    outcome: &Outcome,
-) -> Result<framereg_core::Registration, framereg_core::RegistrationError> {
-    if outcome.converged {
-        Ok(registration)
-    } else {
-        Err(framereg_core::RegistrationError::NotConverged {
-            iterations: outcome.steps,
-            best: Box::new(registration),
-        })
-    }
 }
