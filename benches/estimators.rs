@@ -196,6 +196,21 @@ fn kabsch_vs_plain_nalgebra(c: &mut Criterion) {
             black_box(kabsch.estimate(&Problem::new(black_box(&sets[next]))))
         })
     });
+    // The issue-12 seams: the rich estimate and the cheap fit through the trait
+    // object, as a user who swaps methods pays for them.
+    let method: &dyn Estimator = &kabsch;
+    group.bench_function("dyn-estimate", |b| {
+        b.iter(|| {
+            next = (next + 1) % SETS;
+            black_box(method.estimate(&Problem::new(black_box(&sets[next]))))
+        })
+    });
+    group.bench_function("dyn-fit", |b| {
+        b.iter(|| {
+            next = (next + 1) % SETS;
+            black_box(method.fit(&Problem::new(black_box(&sets[next]))))
+        })
+    });
     group.bench_function("rotation-kernel", |b| {
         b.iter(|| {
             next = (next + 1) % SETS;
@@ -247,6 +262,17 @@ fn bandwidth(c: &mut Criterion) {
                     black_box(&fit);
                 })
             },
+        );
+        let method: &dyn Estimator = &Kabsch::new();
+        group.bench_with_input(
+            BenchmarkId::new("dyn-estimate", count),
+            &pairs,
+            |b, pairs| b.iter(|| black_box(method.estimate(&Problem::new(black_box(pairs))))),
+        );
+        group.bench_with_input(
+            BenchmarkId::new("plain-nalgebra", count),
+            &pairs,
+            |b, pairs| b.iter(|| black_box(plain_nalgebra(black_box(pairs)))),
         );
         group.bench_with_input(BenchmarkId::new("read-floor", count), &pairs, |b, pairs| {
             b.iter(|| black_box(read_floor(black_box(pairs))))

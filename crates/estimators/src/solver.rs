@@ -43,6 +43,7 @@ use serde::{Deserialize, Serialize};
 use crate::horn::Horn;
 use crate::kabsch::{Kabsch, kabsch_into_with};
 use crate::parallel::Parallelism;
+use crate::robust::common::CentredPairs;
 use crate::three_point::{ThreePoint, three_point_transform};
 use crate::umeyama::{Umeyama, umeyama_into_with};
 
@@ -130,6 +131,46 @@ pub trait WeightedSolver: Send + Sync + std::fmt::Debug {
 
     /// The weighted fit, or `None`.
     fn solve_weighted(&self, pairs: &[PointPair], weights: Option<&[f64]>) -> Option<Fit>;
+
+    /// The same fit on pairs prepared once for the repeated solves of a
+    /// reweighting method ([`PreparedPairs`]), one weight per pair. The default
+    /// solves [`PreparedPairs::pairs`]; [`Kabsch`] overrides it with a pass over
+    /// the prepared columns.
+    fn solve_prepared(&self, prepared: &PreparedPairs<'_>, weights: &[f64]) -> Option<Fit> {
+        self.solve_weighted(prepared.pairs(), Some(weights))
+    }
+}
+
+/// Pairs prepared once for the many weighted solves of IRLS and GNC: the offsets
+/// of every point from the coordinate-wise median of its frame, by coordinate,
+/// so that far-away coordinates keep their digits and a blunder in the first
+/// pair (which the one-pass kernels sum about) cannot spoil them.
+#[derive(Debug, Clone)]
+pub struct PreparedPairs<'a> {
+    pairs: &'a [PointPair],
+    pub(crate) centred: CentredPairs,
+}
+
+impl<'a> PreparedPairs<'a> {
+    /// Prepares `pairs`; the medians are taken over the pairs of positive weight.
+    ///
+    /// ```
+    /// use framereg_core::PointPair;
+    /// use framereg_estimators::solver::PreparedPairs;
+    /// let pairs = [PointPair::from_arrays([0.0; 3], [1.0; 3]); 4];
+    /// assert_eq!(PreparedPairs::new(&pairs, None).pairs().len(), 4);
+    /// ```
+    pub fn new(pairs: &'a [PointPair], weights: Option<&[f64]>) -> Self {
+        Self {
+            pairs,
+            centred: CentredPairs::new(pairs, weights),
+        }
+    }
+
+    /// The pairs as given.
+    pub fn pairs(&self) -> &'a [PointPair] {
+        self.pairs
+    }
 }
 
 /// Whether at least three pairs take part.
@@ -164,6 +205,10 @@ impl WeightedSolver for Kabsch {
         let mut fit = crate::kabsch::RigidFit::identity();
         kabsch_into_with(pairs, weights, self.parallelism, &mut fit);
         fit.is_finite().then(|| fit.to_fit())
+    }
+
+    fn solve_prepared(&self, prepared: &PreparedPairs<'_>, weights: &[f64]) -> Option<Fit> {
+        prepared.centred.fit(weights).map(|fit| fit.to_fit())
     }
 }
 

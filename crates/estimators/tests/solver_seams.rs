@@ -132,3 +132,32 @@ fn built_in_solvers_agree_with_their_estimators() {
     }
     let _: Isometry3 = data.truth;
 }
+
+#[test]
+fn a_users_own_estimator_plugs_into_gnc_and_irls() {
+    use framereg_estimators::robust::{Gnc, Irls};
+    use framereg_estimators::solver::EstimatorSolver;
+    let data = Contaminated::new(300, 0.3, 33);
+    let reference = data.reference().target_from_source;
+    let user = Arc::new(CountingHorn::default());
+    let solver = Arc::new(EstimatorSolver::new(user.clone()));
+    let gnc = Gnc::default().with_solver(solver.clone()).unwrap();
+    let irls = Irls::default().with_solver(solver).unwrap();
+    assert_eq!(gnc.solver().name(), "counting-horn");
+    let by_gnc = gnc.estimate(&data.problem()).unwrap();
+    assert_eq!(by_gnc.inliers.as_deref(), Some(data.inliers.as_slice()));
+    let (angle, shift) = distance(&by_gnc.target_from_source, &reference);
+    assert!(angle < 1e-9 && shift < 1e-7, "gnc: {angle} {shift}");
+    let calls_by_gnc = user.calls.load(Ordering::Relaxed);
+    assert!(
+        calls_by_gnc > 3,
+        "GNC solved its iterations with the user's method"
+    );
+    // IRLS with the default Cauchy kernel down-weights rather than rejects: it
+    // lands near the inliers' fit, and the user's method did the solves.
+    let by_irls = irls.estimate(&data.problem()).unwrap();
+    assert!(user.calls.load(Ordering::Relaxed) > calls_by_gnc);
+    let by_default = Irls::default().estimate(&data.problem()).unwrap();
+    let (angle, shift) = distance(&by_irls.target_from_source, &by_default.target_from_source);
+    assert!(angle < 1e-9 && shift < 1e-6, "irls: {angle} {shift}");
+}

@@ -1,10 +1,10 @@
-//! Pieces every robust method shares: parameter checks, the weighted refit, subsets
-//! by mask, and the motion between two estimates.
+//! Pieces every robust method shares: parameter checks, subsets by mask, the motion
+//! between two estimates, and the prepared pairs of the reweighting methods.
 
 use framereg_core::geometry::coordinate_median;
 use framereg_core::{Isometry3, Matrix3, Point3, PointPair, RegistrationError, Vector3};
 
-use crate::kabsch::{RigidFit, fit_cross_moments, kabsch_into};
+use crate::kabsch::{RigidFit, fit_cross_moments};
 use crate::parallel::CrossMoments;
 
 /// `Err(InvalidParameter)` unless `value` is finite and `> 0`.
@@ -37,18 +37,6 @@ pub(crate) fn require_at_least(
             format!("must be at least {minimum}, got {value}"),
         ))
     }
-}
-
-/// The weighted least-squares rigid fit (the allocation-free Kabsch kernel), or
-/// `None` when the weights leave nothing to fit (fewer than three pairs with a
-/// positive weight, or a non-finite result).
-pub(crate) fn weighted_fit(pairs: &[PointPair], weights: &[f64]) -> Option<RigidFit> {
-    if weights.iter().filter(|&&w| w > 0.0).count() < 3 {
-        return None;
-    }
-    let mut fit = RigidFit::identity();
-    kabsch_into(pairs, Some(weights), &mut fit);
-    fit.is_finite().then_some(fit)
 }
 
 /// The pairs (and, when weighted, their weights) selected by `mask`, in input

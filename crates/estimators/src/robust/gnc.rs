@@ -43,9 +43,13 @@ use framereg_core::{
     Estimator, Fit, IterationReport, MethodReport, PrefitPolicy, Problem, RegistrationError,
     Termination,
 };
+use std::sync::Arc;
+
 use serde::{Deserialize, Serialize};
 
-use super::common::{CentredPairs, base_weight, require_at_least, require_positive, weighted_fit};
+use crate::solver::{PreparedPairs, WeightedSolver};
+
+use super::common::{base_weight, require_at_least, require_positive};
 use crate::kabsch::fit_moments;
 use crate::parallel::{Parallelism, accumulate_moments_with};
 
@@ -198,9 +202,20 @@ impl GncParams {
 /// assert!(error.rotation.angle() < 1e-12 && error.translation.vector.norm() < 1e-9);
 /// # Ok::<(), framereg_core::RegistrationError>(())
 /// ```
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone)]
 pub struct Gnc {
     params: GncParams,
+    /// The weighted least-squares solve of every iteration (default [`Kabsch`](crate::Kabsch)).
+    solver: Arc<dyn WeightedSolver>,
+}
+
+impl Default for Gnc {
+    fn default() -> Self {
+        Self {
+            params: GncParams::default(),
+            solver: Arc::new(crate::Kabsch::new()),
+        }
+    }
 }
 
 impl Gnc {
@@ -219,7 +234,44 @@ impl Gnc {
     /// ```
     pub fn new(params: GncParams) -> Result<Self, RegistrationError> {
         params.validate()?;
-        Ok(Self { params })
+        Ok(Self {
+            params,
+            ..Self::default()
+        })
+    }
+
+    /// The same method with another weighted solver for its iterations (and,
+    /// for GNC, the final refit on the inliers); it must be rigid. The start is
+    /// the least-squares Kabsch fit of every pair either way.
+    ///
+    /// # Errors
+    /// [`RegistrationError::InvalidParameter`] when the solver estimates a scale.
+    ///
+    /// ```
+    /// use std::sync::Arc;
+    /// use framereg_estimators::{Horn, Umeyama, robust::Gnc};
+    /// let method = Gnc::default().with_solver(Arc::new(Horn::new()))?;
+    /// assert_eq!(method.solver().name(), "horn");
+    /// assert!(Gnc::default().with_solver(Arc::new(Umeyama::new())).is_err());
+    /// # Ok::<(), framereg_core::RegistrationError>(())
+    /// ```
+    pub fn with_solver(
+        mut self,
+        solver: Arc<dyn WeightedSolver>,
+    ) -> Result<Self, RegistrationError> {
+        if solver.estimates_scale() {
+            return Err(RegistrationError::invalid_parameter(
+                "solver",
+                format!("`{}` estimates a scale; gnc here is rigid", solver.name()),
+            ));
+        }
+        self.solver = solver;
+        Ok(self)
+    }
+
+    /// The weighted solver of the iterations.
+    pub fn solver(&self) -> &dyn WeightedSolver {
+        self.solver.as_ref()
     }
 
     /// The parameters.
@@ -318,10 +370,10 @@ impl Estimator for Gnc {
         // The least-squares start and μ₀.
         let start = fit_moments(&moments);
         let mut current = start.target_from_source;
-        let centred = CentredPairs::new(pairs, weights);
+        let prepared = PreparedPairs::new(pairs, weights);
         let base: Vec<f64> = (0..n).map(|i| base_weight(weights, i)).collect();
         let mut r2 = Vec::with_capacity(n);
-        centred.squared_residuals(&current, &mut r2);
+        prepared.centred.squared_residuals(&current, &mut r2);
         let r2_max = (0..n)
             .filter(|&i| counts(i))
             .map(|i| r2[i])
@@ -351,7 +403,7 @@ impl Estimator for Gnc {
         while !converged && iterations < params.max_iterations {
             // Residuals of the current estimate, their weights under μ, the
             // weighted cost, and the next fit: three tight loops over the pairs.
-            centred.squared_residuals(&current, &mut r2);
+            prepared.centred.squared_residuals(&current, &mut r2);
             let pass = match params.surrogate {
                 Surrogate::Tls => {
                     let k = c2 * mu * (mu + 1.0);
@@ -386,7 +438,7 @@ impl Estimator for Gnc {
                 undecided,
                 ones,
             } = pass;
-            let Some(fit) = centred.fit(&fit_weights) else {
+            let Some(fit) = self.solver.solve_prepared(&prepared, &fit_weights) else {
                 let positive = fit_weights.iter().filter(|&&w| w > 0.0).count();
                 return Err(RegistrationError::NoConsensus {
                     best_inliers: positive,
@@ -442,10 +494,10 @@ impl Estimator for Gnc {
             .collect();
         let mut reflection = start.rotation.reflection();
         if iterations > 0 {
-            match weighted_fit(pairs, &refit_weights) {
+            match self.solver.solve_weighted(pairs, Some(&refit_weights)) {
                 Some(fit) => {
                     current = fit.target_from_source;
-                    reflection = fit.rotation.reflection();
+                    reflection = fit.reflection;
                 }
                 // Stopped early with too few decided inliers: the best estimate is
                 // the last weighted fit, returned inside the error below.

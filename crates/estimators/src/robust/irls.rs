@@ -38,9 +38,13 @@ use framereg_core::{
     Diagnostics, Estimator, Fit, Isometry3, IterationReport, MethodReport, PointPair, PrefitPolicy,
     Problem, RegistrationError, Termination,
 };
+use std::sync::Arc;
+
 use serde::{Deserialize, Serialize};
 
-use super::common::{CentredPairs, base_weight, motion, require_at_least, require_positive};
+use crate::solver::{PreparedPairs, WeightedSolver};
+
+use super::common::{base_weight, motion, require_at_least, require_positive};
 use super::kernels::Kernel;
 use super::scoring::CompactModel;
 use crate::kabsch::fit_moments;
@@ -228,9 +232,20 @@ impl IrlsParams {
 /// assert!(error.rotation.angle() < 1e-3 && error.translation.vector.norm() < 0.2);
 /// # Ok::<(), framereg_core::RegistrationError>(())
 /// ```
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone)]
 pub struct Irls {
     params: IrlsParams,
+    /// The weighted least-squares solve of every iteration (default [`Kabsch`](crate::Kabsch)).
+    solver: Arc<dyn WeightedSolver>,
+}
+
+impl Default for Irls {
+    fn default() -> Self {
+        Self {
+            params: IrlsParams::default(),
+            solver: Arc::new(crate::Kabsch::new()),
+        }
+    }
 }
 
 impl Irls {
@@ -249,7 +264,44 @@ impl Irls {
     /// ```
     pub fn new(params: IrlsParams) -> Result<Self, RegistrationError> {
         params.validate()?;
-        Ok(Self { params })
+        Ok(Self {
+            params,
+            ..Self::default()
+        })
+    }
+
+    /// The same method with another weighted solver for its iterations (and,
+    /// for GNC, the final refit on the inliers); it must be rigid. The start is
+    /// the least-squares Kabsch fit of every pair either way.
+    ///
+    /// # Errors
+    /// [`RegistrationError::InvalidParameter`] when the solver estimates a scale.
+    ///
+    /// ```
+    /// use std::sync::Arc;
+    /// use framereg_estimators::{Horn, Umeyama, robust::Irls};
+    /// let method = Irls::default().with_solver(Arc::new(Horn::new()))?;
+    /// assert_eq!(method.solver().name(), "horn");
+    /// assert!(Irls::default().with_solver(Arc::new(Umeyama::new())).is_err());
+    /// # Ok::<(), framereg_core::RegistrationError>(())
+    /// ```
+    pub fn with_solver(
+        mut self,
+        solver: Arc<dyn WeightedSolver>,
+    ) -> Result<Self, RegistrationError> {
+        if solver.estimates_scale() {
+            return Err(RegistrationError::invalid_parameter(
+                "solver",
+                format!("`{}` estimates a scale; irls here is rigid", solver.name()),
+            ));
+        }
+        self.solver = solver;
+        Ok(self)
+    }
+
+    /// The weighted solver of the iterations.
+    pub fn solver(&self) -> &dyn WeightedSolver {
+        self.solver.as_ref()
     }
 
     /// The parameters.
@@ -371,7 +423,7 @@ impl Estimator for Irls {
         let start = fit_moments(&moments);
         let mut current = problem.initial_guess().unwrap_or(start.target_from_source);
         let mut reflection = start.rotation.reflection();
-        let centred = CentredPairs::new(pairs, weights);
+        let prepared = PreparedPairs::new(pairs, weights);
         let base: Vec<f64> = (0..pairs.len()).map(|i| base_weight(weights, i)).collect();
         let mut residuals = Vec::with_capacity(pairs.len());
         let mut fit_weights = vec![0.0; pairs.len()];
@@ -382,14 +434,14 @@ impl Estimator for Irls {
         while iterations < params.max_iterations {
             // Residuals, the scale, the weights and the next fit: tight loops over
             // the pairs.
-            centred.squared_residuals(&current, &mut residuals);
+            prepared.centred.squared_residuals(&current, &mut residuals);
             residuals.iter_mut().for_each(|r| *r = r.sqrt());
             let scale = match params.scale {
                 Scale::Mad => median_scale(&residuals, weights, floor, &mut scratch),
                 Scale::Fixed(scale) => scale,
             };
             kernel_weights_into(kernel, constant, scale, &residuals, &base, &mut fit_weights);
-            let Some(fit) = centred.fit(&fit_weights) else {
+            let Some(fit) = self.solver.solve_prepared(&prepared, &fit_weights) else {
                 let positive = fit_weights.iter().filter(|&&w| w > 0.0).count();
                 return Err(RegistrationError::NoConsensus {
                     best_inliers: positive,
@@ -399,7 +451,7 @@ impl Estimator for Irls {
             iterations += 1;
             last_motion = motion(&current, &fit.target_from_source, &anchor, spread);
             current = fit.target_from_source;
-            reflection = fit.rotation.reflection();
+            reflection = fit.reflection;
             if last_motion < params.tolerance {
                 converged = true;
                 break;

@@ -72,7 +72,7 @@
 //! # Ok::<(), framereg_core::RegistrationError>(())
 //! ```
 
-mod common;
+pub(crate) mod common;
 pub mod gnc;
 pub mod irls;
 pub mod kernels;
