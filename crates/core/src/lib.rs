@@ -30,6 +30,14 @@
 //! Rigid transforms are `nalgebra::Isometry3<f64>` ([`Isometry3`]); with scale,
 //! [`Similarity3`]. Everything public that is data derives serde.
 //!
+//! ## Two paths: `fit` and `estimate`
+//! Every method implements [`Estimator::fit`]: validate and fit, no pairwise
+//! consistency check and no residual vector, returning a [`Fit`] (transform, scale,
+//! singular values, inlier mask, the method's [`MethodReport`]). The provided
+//! [`Estimator::estimate`] ([`estimate_by_fit`]) runs the pre-fit [`Diagnostics`]
+//! once, fits, and returns the rich [`Registration`] with the same transform to the
+//! bit. Composite methods call `fit` in their inner loops.
+//!
 //! ## Errors and panics
 //! Anything that depends on the caller's data is a [`RegistrationError`] carrying
 //! the numbers (which pair, which frame, how degenerate). Functions panic only on

@@ -241,7 +241,7 @@ pub fn fit_cross_moments(moments: &CrossMoments) -> RigidFit {
 /// The input is not checked: with no pair, zero total weight or non-finite values,
 /// `out` is not [finite](RigidFit::is_finite), and degenerate geometry (coincident
 /// or collinear points) gives *a* minimiser, not an error. Validate once with
-/// [`Problem::validate`] and [`Diagnostics::prefit`] when that matters. Parallel
+/// [`Problem::validate`] and [`Diagnostics::prefit`](framereg_core::Diagnostics::prefit) when that matters. Parallel
 /// above [`PARALLEL_CROSSOVER`](crate::parallel::PARALLEL_CROSSOVER) pairs (same
 /// bits as sequential).
 ///

@@ -47,6 +47,17 @@
 //! the frames, a unit mismatch, and a best fit that wanted a reflection (a
 //! handedness or axis mistake), and reports per-pair residuals in input order.
 //!
+//! ## Two paths, and the solver seams
+//! Each method implements the core trait's cheap
+//! [`fit`](framereg_core::Estimator::fit) (validate and fit: no consistency check,
+//! no residual vector); the rich [`estimate`](framereg_core::Estimator::estimate)
+//! comes with the trait and runs the pre-fit diagnostics once. The robust methods
+//! take their inner solvers through two object-safe seams in [`solver`]: RANSAC
+//! draws hypotheses with a [`MinimalSolver`] and refits with a [`WeightedSolver`],
+//! GNC and IRLS solve every iteration with a [`WeightedSolver`]. [`Kabsch`],
+//! [`Umeyama`], [`Horn`] and [`ThreePoint`] implement both on their allocation-free
+//! kernels, and [`EstimatorSolver`] adapts any estimator, a user's own included.
+//!
 //! ## The registry
 //! [`registry::methods`] lists every method with its parameters and
 //! [`registry::create`] builds one by its stable kebab-case name, e.g.

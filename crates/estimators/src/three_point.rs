@@ -46,7 +46,8 @@
 //! three (the paper's method, the default) or the best-conditioned triple. The
 //! residuals are still taken over *all* pairs, so the others verify the fit, and
 //! the triangle used (its pair indices, and its shape in the source frame) is
-//! reported in [`Diagnostics::triangle`](framereg_core::Diagnostics::triangle).
+//! reported in [`Registration::triangle`](framereg_core::Registration::triangle)
+//! (the fit's [`MethodReport::ThreePoint`]).
 //! When that triangle is nearly collinear although the whole set is not, a
 //! `NearlyCollinear` warning names the frame. Weights only
 //! decide which pairs count: a pair of weight 0 is never used; the three used are

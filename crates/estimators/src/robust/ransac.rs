@@ -99,7 +99,7 @@ pub enum MinimalMethod {
     /// [`Kabsch`] on the three pairs: the least-squares fit, symmetric in them.
     #[default]
     Kabsch,
-    /// The paper's exact 3-point frame ([`three_point_transform`]): exact at the
+    /// The paper's exact 3-point frame ([`three_point_transform`](crate::three_point_transform)): exact at the
     /// first pair and along the first side.
     ThreePoint,
 }
