@@ -1,6 +1,7 @@
 //! End-to-end tests of `framereg ks` against SciPy: the statistic bit for bit
 //! in every mode, and the warning when an exact p-value falls back to the
-//! asymptotic one. Every test runs the real binary in a scratch directory.
+//! asymptotic one, and bad input named by file, line and column. Every test
+//! runs the real binary in a scratch directory.
 //!
 //! Reference values: Python 3.11.7, SciPy 1.17.1,
 //! `scipy.stats.ks_2samp(a, b, alternative=..., method=...)`, printed with
@@ -249,4 +250,114 @@ fn ks_does_not_warn_when_nothing_falls_back() {
         assert_eq!(stderr(&output), "", "{alternative} {mode}");
         assert_eq!(json(&stdout(&output))["mode"], used);
     }
+}
+
+// ---------------------------------------------------------------- every alternative and mode, and bad input
+
+/// Reference values from SciPy 1.17.1:
+/// `scipy.stats.ks_2samp(a, b, alternative=..., method=...)` with the samples of
+/// `ks_files`.
+#[test]
+fn ks_matches_scipy() {
+    let scratch = Scratch::new("cli", "ks");
+    let a = scratch.write(
+        "a.csv",
+        "# short hand, translation error mm\nsite,error\n1,8.1\n2,9.7\n3,4.2\n4,12.5\n5,7.7\n\
+         6,15.0\n7,6.3\n8,9.9\n9,5.5\n",
+    );
+    let b = scratch.write(
+        "b.csv",
+        "error\n2.9\n3.1\n2.2\n4.0\n2.6\n3.3\n1.9\n2.8\n\n6.1\n4.4\n10.2\n",
+    );
+    let cases = [
+        (
+            "two-sided",
+            "auto",
+            0.7272727272727273,
+            0.00409621338413908,
+            "exact",
+        ),
+        (
+            "two-sided",
+            "asymp",
+            0.7272727272727273,
+            0.0032211411292075165,
+            "asymp",
+        ),
+        (
+            "less",
+            "exact",
+            0.7272727272727273,
+            0.00204810669206954,
+            "exact",
+        ),
+        ("greater", "auto", 0.0, 1.0, "exact"),
+    ];
+    for (alternative, mode, statistic, pvalue, used) in cases {
+        let output = framereg(&[
+            "ks",
+            p(&a),
+            p(&b),
+            "--column",
+            "error",
+            "--alternative",
+            alternative,
+            "--mode",
+            mode,
+            "--json",
+        ]);
+        assert_success(&output);
+        let value = json(&stdout(&output));
+        assert_eq!(
+            f64_at(&value, "/statistic"),
+            statistic,
+            "{alternative} {mode}"
+        );
+        let got = f64_at(&value, "/pvalue");
+        assert!(
+            (got - pvalue).abs() <= 1e-12 * pvalue.max(1e-300),
+            "{alternative} {mode}: {got}"
+        );
+        assert_eq!(value["mode"], used);
+        assert_eq!(value["n_a"], 9);
+        assert_eq!(value["n_b"], 11);
+    }
+    // Without --column: the first column of each (site numbers vs errors).
+    let output = framereg(&["ks", p(&a), p(&b)]);
+    assert_success(&output);
+    assert!(stdout(&output).contains("site"), "{}", stdout(&output));
+    let readable = stdout(&framereg(&["ks", p(&a), p(&b), "--column", "error"]));
+    assert!(readable.contains("differ significantly"), "{readable}");
+}
+
+#[test]
+fn ks_reports_bad_input_with_its_location() {
+    let scratch = Scratch::new("cli", "ks-bad");
+    let a = scratch.write("a.csv", "x\n1\n2\n3\n");
+    let b = scratch.write("b.csv", "x\n1\n# c\ntwo\n");
+    let output = framereg(&["ks", p(&a), p(&b), "--json"]);
+    assert_eq!(output.status.code(), Some(1));
+    assert!(
+        stderr(&output)
+            .contains("b.csv, line 4, column 1 (x): value 1 has \"two\", which is not a number"),
+        "{}",
+        stderr(&output)
+    );
+    let output = framereg(&["ks", p(&a), p(&a), "--column", "y"]);
+    assert_eq!(output.status.code(), Some(1));
+    assert!(
+        stderr(&output).contains("no column named \"y\""),
+        "{}",
+        stderr(&output)
+    );
+    let header_only = scratch.write("h.csv", "x\n");
+    let output = framereg(&["ks", p(&a), p(&header_only)]);
+    assert_eq!(output.status.code(), Some(1));
+    assert!(
+        stderr(&output).contains("h.csv, line 1: no data"),
+        "{}",
+        stderr(&output)
+    );
+    let output = framereg(&["ks", p(&a), p(&a), "--mode", "fast"]);
+    assert_eq!(output.status.code(), Some(2));
 }

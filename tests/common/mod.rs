@@ -10,6 +10,8 @@ use std::process::{Command, Output};
 
 use serde_json::Value;
 
+pub mod pairs;
+
 /// A scratch directory, removed when the test ends.
 pub struct Scratch {
     /// The directory.
