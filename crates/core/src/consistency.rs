@@ -31,8 +31,8 @@ pub enum CulpritSearch {
     /// least-squares methods, where one bad pair spoils the fit.
     WhenInconsistent,
     /// Never: for the robust methods, whose inlier mask names the bad pairs
-    /// (the search costs about as much as the check itself, 30 µs at 1000
-    /// pairs, and RANSAC's whole run is about 150 µs there).
+    /// (the search costs about as much as the check itself, a fifth of
+    /// RANSAC's whole run at 1000 pairs).
     Never,
 }
 

@@ -25,12 +25,13 @@
 //! residuals, the module has an allocation-free hot path for composite methods
 //! (RANSAC hypotheses, local refits, Monte Carlo): [`kabsch_into`] (and
 //! [`kabsch_into_with`]) and [`fit_moments`] / [`fit_cross_moments`] write a
-//! [`RigidFit`] and nothing else. On 32 pairs `kabsch_into` takes about 0.23 µs,
-//! about 3.0–3.2× less than a plain nalgebra implementation (centroids, covariance,
-//! `Matrix3::svd`, determinant fix), and `estimate` about 4 µs, most of it the
-//! pre-fit checks (every pairwise distance compared between the frames) and the
-//! residuals (`kabsch-vs-plain-nalgebra` in `benches/estimators.rs`; the README
-//! gives every measured run).
+//! [`RigidFit`] and nothing else. On 32 pairs `kabsch_into` is about 3.5× faster
+//! than a plain nalgebra implementation (centroids, covariance, `Matrix3::svd`,
+//! determinant fix), and `estimate` takes about five times as long as that plain
+//! one, most of it the pre-fit checks (every pairwise distance compared between
+//! the frames) and the residuals (`kabsch-vs-plain-nalgebra` in
+//! `benches/estimators.rs`; the README states the current ratios, `BENCHMARKS.md`
+//! the runs).
 
 use framereg_core::{
     Diagnostics, Estimator, Isometry3, PairMoments, Point3, PointPair, Problem, Registration,
@@ -217,8 +218,8 @@ pub fn fit_moments(moments: &PairMoments) -> RigidFit {
 /// ```
 // Always inlined, so that the `*_into` kernels build the fit in the caller's
 // storage. Left to the compiler, the choice moved with unrelated code: once
-// out of line, the result went through a memcpy and the 32-pair `kabsch_into`
-// took 239 instead of 224 ns.
+// out of line, the result went through a memcpy, which made the 32-pair
+// `kabsch_into` about 7 % slower (BENCHMARKS.md).
 #[inline(always)]
 pub fn fit_cross_moments(moments: &CrossMoments) -> RigidFit {
     let (source_centroid, target_centroid, cross_covariance) = moments.centred();

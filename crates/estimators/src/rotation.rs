@@ -21,7 +21,7 @@
 //!    sum: a million pairs spread over a metre reach about 2⁶⁰ in micrometres;
 //!    beyond the window the kernel only takes longer.) Testing the range is a
 //!    predictable branch, while the scaling puts its reduction, exponent
-//!    arithmetic and eighteen products on the critical path, about 13 ns. Either
+//!    arithmetic and eighteen products on the critical path. Either
 //!    way nothing can overflow or underflow on the way, and a power of two is
 //!    exact: the same matrix in another unit gives the same bits — except that
 //!    the absolute guard `NEGLIGIBLE` (1e-150) then sits at another fraction of
@@ -97,10 +97,10 @@
 //! defect `‖RᵀR − I‖` stays below 3.3e-15.
 //!
 //! # Speed
-//! About 5× faster than nalgebra's general `Matrix3::svd` with the determinant fix
-//! (116–134 against 573–648 ns a decomposition on a 2-core Xeon, 19 runs;
-//! `rotation-kernel` against `nalgebra-svd-rotation` in the
-//! `kabsch-vs-plain-nalgebra` group of `benches/estimators.rs`). What costs is the
+//! About 4.5× faster than nalgebra's general `Matrix3::svd` with the determinant
+//! fix (`rotation-kernel` against `nalgebra-svd-rotation` in the
+//! `kabsch-vs-plain-nalgebra` group of `benches/estimators.rs`; the runs, and
+//! where the time goes, are in `BENCHMARKS.md`). What costs is the
 //! chain of dependent operations, not their number: the start is seven squarings
 //! (two matrices side by side in one vector register), the sweep usually one
 //! rotation or none (one square root, then a square root and a division in
@@ -211,9 +211,10 @@ impl SignedSvd {
     /// so that the factors go straight into `U Vᵀ` instead of through a returned
     /// struct in memory. Such a hand-over costs more than its loads: when the
     /// reader loads 16 bytes that the writer stored as two 8-byte halves, the
-    /// store cannot be forwarded and the load waits for the cache (measured on
-    /// the 32-pair `kabsch_into`: the cross-covariance handed to an out-of-line
-    /// `best_rotation` cost 12 ns, the rotation handed back to the fit 20 ns).
+    /// store cannot be forwarded and the load waits for the cache (on the
+    /// 32-pair `kabsch_into`, the cross-covariance handed to an out-of-line
+    /// `best_rotation` and the rotation handed back to the fit cost about a
+    /// seventh of its time: `BENCHMARKS.md`).
     #[inline(always)]
     fn decompose(matrix: &Matrix3) -> Self {
         let identity = Self {
@@ -612,7 +613,7 @@ fn square_repeatedly(mut m: [Pair; 6]) -> [Pair; 6] {
 /// negligible beside the column, and nothing long can cancel. This replaces
 /// picking the largest column: which column that is changes from one matrix to
 /// the next, and the pick (compare, select, reload from memory) sat on the
-/// critical path, about 10 ns of the 32-pair rigid fit; the flips are bit
+/// critical path, about 5 % of the 32-pair rigid fit; the flips are bit
 /// operations, the sums two vector additions.
 #[inline(always)]
 fn dominant_direction([a, b, c, d, e, f]: [f64; 6]) -> [f64; 3] {
@@ -684,8 +685,8 @@ fn start(h: &Columns) -> (Columns, Columns) {
 /// of its columns: `[v₁, v₂, v₃]` is the basis times the reciprocal lengths.
 ///
 /// The columns are returned unnormalised so that the caller's products with them
-/// run while the square roots of their lengths are still being taken (about 6 ns
-/// off the critical path); it scales the products instead.
+/// run while the square roots of their lengths are still being taken (about 3 %
+/// of the 32-pair fit off the critical path); it scales the products instead.
 ///
 /// `v₁` is the dominant eigenvector of `G = HᵀH` and `v₃` the dominant eigenvector
 /// of its adjugate `adj G = det(G) G⁻¹` (eigenvalues `λ₂λ₃, λ₁λ₃, λ₁λ₂`, so its

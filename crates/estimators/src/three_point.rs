@@ -62,8 +62,9 @@
 //!
 //! # Cost
 //! [`three_point_transform`] is the allocation-free kernel: about 400 instructions
-//! with five square roots (two per frame, one for the quaternion), under 100 ns per
-//! call (70 ns min of batches, 80–98 ns criterion medians on the 2-core Xeon).
+//! with five square roots (two per frame, one for the quaternion), about 1/8 of a
+//! plain nalgebra Kabsch on 32 pairs (`minimal` and `kabsch-vs-plain-nalgebra` in
+//! `benches/estimators.rs`; the runs are in `BENCHMARKS.md`).
 //! [`ThreePoint::estimate`] costs about ten times as much on three pairs, because
 //! it also validates the input, runs the pre-fit diagnostics on the whole set (two
 //! 3×3 eigenvalue problems and the rigid-consistency check), computes a residual
@@ -461,7 +462,7 @@ fn solve(source: [Point3; 3], target: [Point3; 3]) -> Result<Solution, Registrat
 
 /// `a bᵀ` for 3×3 matrices, written out: nalgebra's general product is not
 /// inlined here, and its operands and result pass through memory
-/// (`three_point_transform` took 81 instead of 70 ns, min of batches).
+/// (`three_point_transform` took about 15 % longer with it).
 #[inline(always)]
 fn product_with_transpose(a: &Matrix3, b: &Matrix3) -> Matrix3 {
     Matrix3::from_fn(|row, column| {

@@ -220,8 +220,8 @@ pub fn fit_moments(moments: &PairMoments) -> SimilarityFit {
 /// assert!((fit.scale - 0.5).abs() < 1e-15);
 /// ```
 // Always inlined, so that `umeyama_into` builds the fit in the caller's storage,
-// as `kabsch::fit_cross_moments` is for `kabsch_into` (whose 32-pair time went
-// from 224 to 239 ns when the compiler once left it out of line, behind a memcpy).
+// as `kabsch::fit_cross_moments` is for `kabsch_into` (whose 32-pair time grew
+// by about 7 % when the compiler once left it out of line, behind a memcpy).
 #[inline(always)]
 pub fn fit_cross_moments(moments: &CrossMoments) -> SimilarityFit {
     let (source_centroid, target_centroid, cross_covariance) = moments.centred();

@@ -30,9 +30,8 @@
 //! The two loads do not overlap on purpose. An earlier layout read
 //! `v = [dz, ex, ey, ez]` beside `u`; the compiler then loaded only half of `u`
 //! and took its upper half from `v` with a lane insert, a fourth lane-crossing
-//! shuffle a pair beside the three broadcasts, on the port that also adds: the
-//! rigid fit of 8 192 pairs (in cache) took 1.77 instead of 1.70 ns a pair, and
-//! `kabsch_into` at 32 pairs 231 instead of 227 ns (2-core Xeon, min of batches).
+//! shuffle a pair beside the three broadcasts, on the port that also adds, which
+//! made the rigid fit in cache about 4 % slower (`BENCHMARKS.md`).
 
 use std::arch::x86_64::_MM_HINT_T0;
 
@@ -46,8 +45,9 @@ use super::block::{PackedSums, weights_for_loop};
 /// Pairs ahead of the current one whose cache line the loop asks for (a software
 /// prefetch): 64 pairs, 3 KiB. Measured over 10⁶ pairs (48 MB, beyond the L2
 /// cache) against the plain read of the same bytes: 16 pairs ahead 1.26×, 32
-/// 1.10×, 64 1.01×, 128 no better. Without the prefetch the pass took 7.0 ms
-/// instead of 2.0 ms: the loop's own work keeps too few cache misses in flight.
+/// 1.10×, 64 1.01×, 128 no better. Without the prefetch the pass took about
+/// 3.5 times as long: the loop's own work keeps too few cache misses in flight
+/// (`BENCHMARKS.md`).
 const PREFETCH_DISTANCE: usize = 64;
 
 /// The sums of one block (see

@@ -20,9 +20,9 @@
 //!
 //! # The crossover
 //! Below [`PARALLEL_CROSSOVER`] pairs the pass runs on the calling thread: handing
-//! work to the pool costs microseconds (tens of them on a busy machine), the price
-//! of a sequential pass over a few thousand pairs. Measured with the `crossover`
-//! group of `benches/estimators.rs` (see the constant for the figures).
+//! work to the pool costs as much as a sequential pass over a few thousand pairs
+//! (more on a busy machine). Measured with the `crossover` group of
+//! `benches/estimators.rs` (see the constant; the runs are in `BENCHMARKS.md`).
 //!
 //! # Speed
 //! Each block is summed by one of two inner loops with the same bits (module
@@ -31,16 +31,15 @@
 //! time that reads each pair as a vector of four and one of two, `[dx, dy, dz, ex]`
 //! and `[ey, ez]` (about 15 instructions a pair for a rigid fit), with a
 //! software prefetch 64 pairs ahead; elsewhere a loop on pairs of `f64` in the
-//! memory order of the coordinates (about 25 SSE2 instructions a pair). Measured
-//! on the 2-core Xeon of [`PARALLEL_CROSSOVER`], one thread, rigid fit: 1.7 ns a
-//! pair from cache, 1.9–2.0 ns over 10⁶ pairs (48 MB, beyond the L2), where the
-//! plain read of the same bytes took 2.2–3.4 ns (it keeps too few cache misses in
-//! flight) and the same read with the prefetch 1.7–1.8 ns (`bandwidth` group of
-//! `benches/estimators.rs`). Without the prefetch the loop took 7 ns a pair over
-//! 10⁶ pairs. From cache the loop is bound by the floating-point ports: fused
-//! multiply-adds would save up to 15 % there (over 10⁴ pairs; 2 ns of the 32-pair
-//! fit, whose loop is short), and are not used, so that both loops give the same
-//! bits.
+//! memory order of the coordinates (about 25 SSE2 instructions a pair). On one
+//! thread over 10⁶ pairs (48 MB, beyond the L2) the rigid fit keeps up with the
+//! prefetching read of the same bytes (1.02–1.11× its time) and beats the plain
+//! read, which keeps too few cache misses in flight; without the prefetch the
+//! loop took about 3.5 times as long (`bandwidth` group of
+//! `benches/estimators.rs`; the runs are in `BENCHMARKS.md`). From cache the loop
+//! is bound by the floating-point ports: fused multiply-adds would save up to
+//! 15 % there (less on a short input), and are not used, so that both loops give
+//! the same bits.
 
 use framereg_core::{Matrix3, PairMoments, Point3, PointPair, Vector3};
 use serde::{Deserialize, Serialize};
@@ -59,15 +58,14 @@ pub const BLOCK: usize = 256;
 /// From this many pairs on, [`Parallelism::Auto`] splits the pass across the rayon
 /// pool.
 ///
-/// Measured with `cargo bench --bench estimators -- crossover` (and a min-of-30
-/// timing loop over the same code) on a 2-core Intel Xeon (Sapphire Rapids, KVM)
-/// shared with other jobs: the sequential pass over full moments costs 3.7 ns a
-/// pair; handing half of it to a sleeping rayon worker costs tens of microseconds
-/// there, so that the parallel pass lost below 65 536 pairs (0.85–0.96×) and won
-/// from 131 072 on (1.1×, the second core being busy too). On an idle machine a
-/// `join` costs a few microseconds and the split pays from about 16 384 pairs;
-/// 65 536 (a 240 µs pass) is a crossover that loses little in either situation.
-/// The result is the same bits either way.
+/// Measured with `cargo bench --bench estimators -- crossover` on the project's
+/// shared 2-core machine (the runs are in `BENCHMARKS.md`): handing half of the
+/// pass to a sleeping rayon worker costs there as much as a sequential pass over
+/// thousands of pairs, so that the parallel pass lost below 65 536 pairs
+/// (0.85–0.96×) and won from 131 072 on (1.1×, the second core being busy too).
+/// On an idle machine the split pays from about 16 384 pairs; 65 536 is a
+/// crossover that loses little in either situation. The result is the same bits
+/// either way.
 pub const PARALLEL_CROSSOVER: usize = 64 * 1024;
 
 /// Below this many pairs a subtree is summed on the current thread even on the
@@ -217,8 +215,8 @@ impl CrossMoments {
     /// The two centroids and the cross-covariance with one division (what the fits
     /// read).
     ///
-    /// (`W H = W Σ w e dᵀ − (Σ w e)(Σ w d)ᵀ` would need no division, and saved
-    /// 2 ns of the 32-pair `kabsch_into`, but it squares the range of the
+    /// (`W H = W Σ w e dᵀ − (Σ w e)(Σ w d)ᵀ` would need no division, and made
+    /// the 32-pair `kabsch_into` about 1 % faster, but it squares the range of the
     /// weights: uniform weights of 1e-170, which validation accepts, made it
     /// underflow, and 1e160 overflow. Found by review; `H` is formed as before.)
     #[inline(always)]
@@ -289,9 +287,9 @@ fn one_pass<S: BlockSums>(
 /// The references are borrowed from the input, not copied: the inner loop reads
 /// them as one 32-byte and one 16-byte load, which a copy just written as 16- and
 /// 8-byte pieces cannot serve (a load that spans two stores waits for them to
-/// reach the cache), and every product of the loop waits on them (measured: the
-/// 32-pair `kabsch_into` took 205 instead of 188 ns, and a 4-pair pass 31
-/// instead of 17 ns).
+/// reach the cache), and every product of the loop waits on them (the copy made
+/// the 32-pair `kabsch_into` about 9 % slower and a 4-pair pass nearly twice as
+/// slow: `BENCHMARKS.md`).
 struct Pass<'a> {
     references: &'a PointPair,
     inner_loop: InnerLoop,
