@@ -151,21 +151,25 @@ impl RigidConsistency {
     ) -> Self {
         let comparisons = Comparisons::new(problem, centroids, spread_ratio, compare_scaled);
         let mut worst: Option<DistanceDisagreement> = None;
-        comparisons.for_each(|first, second, source, target| {
-            let difference = (source - target).abs();
-            if worst.is_none_or(|w| difference > w.difference) {
-                worst = Some(DistanceDisagreement {
-                    first,
-                    second,
-                    source_distance: source,
-                    target_distance: target,
-                    difference,
-                    relative: 0.0,
-                    likely_culprit: None,
-                    culprit_median_difference: 0.0,
-                });
-            }
-        });
+        if comparisons.all_pairs {
+            worst = worst_of_all_pairs(problem, comparisons.divisor);
+        } else {
+            comparisons.for_each(|first, second, source, target| {
+                let difference = (source - target).abs();
+                if worst.is_none_or(|w| difference > w.difference) {
+                    worst = Some(DistanceDisagreement {
+                        first,
+                        second,
+                        source_distance: source,
+                        target_distance: target,
+                        difference,
+                        relative: 0.0,
+                        likely_culprit: None,
+                        culprit_median_difference: 0.0,
+                    });
+                }
+            });
+        }
         if let Some(worst) = worst.as_mut() {
             worst.relative = if source_rms_spread > 0.0 {
                 worst.difference / source_rms_spread
@@ -297,6 +301,90 @@ impl<'a> Comparisons<'a> {
             }
         }
     }
+}
+
+/// The worst disagreement over every pair `i < j` of positive weight, for at most
+/// [`ALL_PAIRS_LIMIT`] pairs: the same pair, distances and difference as the
+/// visit of [`Comparisons::for_each`] finds (the first largest difference in its
+/// order), in a form the compiler vectorises. The coordinates are gathered by
+/// column once; each row's differences are computed in one flat loop (the
+/// square roots dominate), and a row's position is looked up only when it beats
+/// the best so far. The winner's distances are then taken again as the visit
+/// takes them, so that the report is the same to the bit.
+fn worst_of_all_pairs(problem: &Problem<'_>, divisor: f64) -> Option<DistanceDisagreement> {
+    let pairs = problem.pairs();
+    let mut index = [0usize; ALL_PAIRS_LIMIT];
+    let mut columns = [[0.0f64; ALL_PAIRS_LIMIT]; 6];
+    let mut count = 0;
+    for (i, pair) in pairs.iter().enumerate() {
+        if problem.weight(i) > 0.0 && count < ALL_PAIRS_LIMIT {
+            index[count] = i;
+            let coordinates = [
+                pair.source.x,
+                pair.source.y,
+                pair.source.z,
+                pair.target.x,
+                pair.target.y,
+                pair.target.z,
+            ];
+            for (column, value) in columns.iter_mut().zip(coordinates) {
+                column[count] = value;
+            }
+            count += 1;
+        }
+    }
+    let rigid = divisor == 1.0;
+    let [sx, sy, sz, tx, ty, tz] = &columns;
+    let mut row = [0.0f64; ALL_PAIRS_LIMIT];
+    let mut best: Option<(usize, usize, f64)> = None;
+    for a in 0..count.saturating_sub(1) {
+        let width = count - a - 1;
+        let differences = &mut row[..width];
+        let (px, py, pz) = (sx[a], sy[a], sz[a]);
+        let (qx, qy, qz) = (tx[a], ty[a], tz[a]);
+        // Equal-length slices, so that the loop has no bounds checks.
+        let others = a + 1..count;
+        let (bx, by, bz) = (
+            &sx[others.clone()],
+            &sy[others.clone()],
+            &sz[others.clone()],
+        );
+        let (cx, cy, cz) = (&tx[others.clone()], &ty[others.clone()], &tz[others]);
+        let (bx, by, bz) = (&bx[..width], &by[..width], &bz[..width]);
+        let (cx, cy, cz) = (&cx[..width], &cy[..width], &cz[..width]);
+        for k in 0..width {
+            let (dx, dy, dz) = (px - bx[k], py - by[k], pz - bz[k]);
+            let (ex, ey, ez) = (qx - cx[k], qy - cy[k], qz - cz[k]);
+            let source = (dx * dx + dy * dy + dz * dz).sqrt();
+            let target = (ex * ex + ey * ey + ez * ez).sqrt();
+            let target = if rigid { target } else { target / divisor };
+            differences[k] = (source - target).abs();
+        }
+        let row_largest = differences
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max);
+        if best.is_none_or(|(_, _, top)| row_largest > top)
+            && let Some(k) = differences.iter().position(|&d| d == row_largest)
+        {
+            best = Some((a, a + 1 + k, row_largest));
+        }
+    }
+    let (a, b, _) = best?;
+    let (first, second) = (index[a], index[b]);
+    let source = (pairs[first].source - pairs[second].source).norm();
+    let target = (pairs[first].target - pairs[second].target).norm();
+    let target = if rigid { target } else { target / divisor };
+    Some(DistanceDisagreement {
+        first,
+        second: Some(second),
+        source_distance: source,
+        target_distance: target,
+        difference: (source - target).abs(),
+        relative: 0.0,
+        likely_culprit: None,
+        culprit_median_difference: 0.0,
+    })
 }
 
 /// The pair whose median disagreement stands out (at least twice the next

@@ -46,6 +46,15 @@ fn closed_form() -> MethodReport {
     MethodReport::ClosedForm
 }
 
+/// The sum of squares, the largest value (0 when none) and the count of
+/// `residuals`, in one pass and in order (the same bits as summing a collected
+/// copy).
+fn fit_figures(residuals: impl Iterator<Item = f64>) -> (f64, f64, usize) {
+    residuals.fold((0.0, 0.0, 0), |(sum, largest, count), r| {
+        (sum + r * r, f64::max(largest, r), count + 1)
+    })
+}
+
 /// What [`Registration::extra`] lends when a method has no figures of its own.
 static NO_EXTRA: BTreeMap<String, f64> = BTreeMap::new();
 
@@ -228,20 +237,21 @@ impl Registration {
     }
 
     fn refresh_fit_figures(&mut self) {
-        let counted: Vec<f64> = match &self.inliers {
-            Some(mask) => self
-                .residuals
-                .iter()
-                .zip(mask)
-                .filter(|(_, inlier)| **inlier)
-                .map(|(r, _)| *r)
-                .collect(),
-            None => self.residuals.clone(),
+        let (sum_of_squares, largest, count) = match &self.inliers {
+            Some(mask) => fit_figures(
+                self.residuals
+                    .iter()
+                    .zip(mask)
+                    .filter(|(_, inlier)| **inlier)
+                    .map(|(r, _)| *r),
+            ),
+            None => fit_figures(self.residuals.iter().copied()),
         };
-        let n = counted.len().max(1) as f64;
-        self.diagnostics.rms = (counted.iter().map(|r| r * r).sum::<f64>() / n).sqrt();
-        self.diagnostics.max_residual = counted.iter().copied().fold(0.0, f64::max);
+        let n = count.max(1) as f64;
+        self.diagnostics.rms = (sum_of_squares / n).sqrt();
+        self.diagnostics.max_residual = largest;
     }
+
 
     /// RMS residual, unweighted, over the inliers when a mask is set (so never over
     /// pairs of zero weight), over every pair otherwise.
