@@ -30,6 +30,11 @@
 //! Rigid transforms are `nalgebra::Isometry3<f64>` ([`Isometry3`]); with scale,
 //! [`Similarity3`]. Everything public that is data derives serde.
 //!
+//! ## Files
+//! A registration on disk is a [`RegistrationFile`]: one versioned JSON schema
+//! that every framereg command and crate reads and writes
+//! ([`registration_file`]).
+//!
 //! ## Errors and panics
 //! Anything that depends on the caller's data is a [`RegistrationError`] carrying
 //! the numbers (which pair, which frame, how degenerate). Functions panic only on
@@ -69,6 +74,7 @@ pub mod pose;
 pub mod problem;
 pub mod reflection;
 pub mod registration;
+pub mod registration_file;
 pub mod stats;
 #[cfg(feature = "testkit")]
 pub mod testkit;
@@ -90,6 +96,7 @@ pub use pair::PointPair;
 pub use problem::{DEFAULT_SEED, Problem};
 pub use reflection::{ReflectionCause, ReflectionReport};
 pub use registration::Registration;
+pub use registration_file::{RegistrationFile, RegistrationFileError, RigidTransform};
 pub use triangle::TriangleGeometry;
 
 /// Compile-time check that the public data types can cross threads.
