@@ -328,7 +328,11 @@ fn unit_scale() -> f64 {
 
 /// A registration file (see the [module docs](self) for the schema, its checks
 /// and its versioning rule).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+///
+/// It serialises (with any serde format) only after [`validate`](Self::validate)
+/// passes, so that no serde path writes a NaN or a reflection, and deserialises
+/// with the same checks as [`from_json`](Self::from_json).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(try_from = "FileFields")]
 pub struct RegistrationFile {
     /// Always [`SCHEMA`] once read or built (a version-0 file has none).
@@ -347,11 +351,46 @@ pub struct RegistrationFile {
     pub scale: f64,
     /// Covariance of `ξ = [ω; ν]`, left perturbation in the target frame, row by
     /// row.
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub covariance: Option<[[f64; 6]; 6]>,
     /// Everything else the writer reported (residuals, diagnostics, spread, …).
-    #[serde(flatten)]
     pub report: serde_json::Map<String, serde_json::Value>,
+}
+
+/// The fields as they go into JSON, after the checks.
+#[derive(Serialize)]
+#[serde(rename = "RegistrationFile")]
+struct FileFieldsOut<'a> {
+    schema: &'a str,
+    version: u64,
+    method: &'a Option<String>,
+    unit: &'a Option<String>,
+    target_from_source: &'a RigidTransform,
+    scale: f64,
+    #[serde(skip_serializing_if = "no_covariance")]
+    covariance: &'a Option<[[f64; 6]; 6]>,
+    #[serde(flatten)]
+    report: &'a serde_json::Map<String, serde_json::Value>,
+}
+
+fn no_covariance(covariance: &&Option<[[f64; 6]; 6]>) -> bool {
+    covariance.is_none()
+}
+
+impl Serialize for RegistrationFile {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        self.validate().map_err(serde::ser::Error::custom)?;
+        FileFieldsOut {
+            schema: &self.schema,
+            version: self.version,
+            method: &self.method,
+            unit: &self.unit,
+            target_from_source: &self.target_from_source,
+            scale: self.scale,
+            covariance: &self.covariance,
+            report: &self.report,
+        }
+        .serialize(serializer)
+    }
 }
 
 /// The fields as they come out of JSON, before the checks.
@@ -432,7 +471,7 @@ impl TryFrom<FileFields> for RegistrationFile {
             covariance: fields.covariance,
             report: fields.report,
         };
-        file.check()?;
+        file.validate()?;
         Ok(file)
     }
 }
@@ -565,7 +604,7 @@ impl RegistrationFile {
     /// the other checks of [`from_json`](Self::from_json), so that what is written
     /// reads back.
     pub fn to_json(&self) -> Result<String, RegistrationFileError> {
-        self.check()?;
+        self.validate()?;
         serde_json::to_string_pretty(self).map_err(|e| RegistrationFileError::InvalidReport {
             reason: format!("cannot be written as JSON: {e}"),
         })
@@ -579,10 +618,14 @@ impl RegistrationFile {
         self.target_from_source.to_isometry()
     }
 
-    /// Every check of the schema: the schema and version, the rotation, the
-    /// scale, the covariance, finite numbers, and a report that does not reuse a
-    /// field of the schema.
-    fn check(&self) -> Result<(), RegistrationFileError> {
+    /// Every check of the schema, as on reading and writing: the schema and
+    /// version, the rotation, the scale, the covariance, finite numbers, and a
+    /// report that does not reuse a field of the schema.
+    ///
+    /// # Errors
+    /// The first check that fails, as [`from_json`](Self::from_json) and
+    /// [`to_json`](Self::to_json) report it.
+    pub fn validate(&self) -> Result<(), RegistrationFileError> {
         Header {
             schema: Some(serde_json::Value::String(self.schema.clone())),
             version: Some(serde_json::Value::from(self.version)),
@@ -811,7 +854,11 @@ mod tests {
         scaled.scale = 1.0;
         let mut covariance = [[0.0; 6]; 6];
         covariance[3][3] = f64::NAN;
-        let error = scaled.with_covariance(covariance).to_json().unwrap_err();
+        let with_nan = scaled.with_covariance(covariance);
+        let error = with_nan.to_json().unwrap_err();
+        assert!(error.to_string().contains("covariance[3][3]"), "{error}");
+        // Through serde too: no path writes it (serde_json would write `null`).
+        let error = serde_json::to_string(&with_nan).unwrap_err();
         assert!(error.to_string().contains("covariance[3][3]"), "{error}");
     }
 

@@ -10,38 +10,33 @@ use super::element_wise::ElementWiseReport;
 use crate::se3::Matrix6;
 use crate::warning::Warning;
 
-fn unit_scale() -> f64 {
-    1.0
-}
-
-fn is_unit_scale(scale: &f64) -> bool {
-    *scale == 1.0
-}
-
 /// One registration to average: the rigid part, an optional uniform scale, and an
 /// optional 6×6 covariance.
 ///
-/// It deserialises from the layout `framereg register -o` writes (a
-/// [`Registration`]): only `target_from_source` is required, `scale` defaults to 1,
-/// `covariance` is read when present, and every other field is ignored.
+/// On disk it is a registration file of framereg-core
+/// ([`RegistrationFile`](framereg_core::RegistrationFile), the layout `framereg
+/// register -o` writes): it serialises as one of the current version, and
+/// deserialises from any version framereg-core reads, with its checks (only
+/// `target_from_source` is required, `scale` defaults to 1, `covariance` is read
+/// when present, and every other field is ignored), or from the quaternion layout
+/// [`Average`] serialises to (see `sample_file.rs`). `Sample::try_from(&file)`
+/// converts a file already read.
 ///
 /// # Covariance convention
 /// `covariance` is the covariance of a **left** perturbation in the target frame,
 /// `T = Exp(ξ) T̄`, with `ξ` ordered `[rotation ω (rad), translation ν (length)]`
 /// (see [`se3`](crate::se3)); in JSON, six rows of six numbers.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(
+    into = "framereg_core::RegistrationFile",
+    try_from = "super::sample_file::SampleFields"
+)]
 pub struct Sample {
     /// The rigid part of the map (`H(N←R)`).
     pub target_from_source: Isometry3,
     /// The uniform scale (1 for rigid registrations).
-    #[serde(default = "unit_scale", skip_serializing_if = "is_unit_scale")]
     pub scale: f64,
     /// Covariance of `ξ = [ω; ν]`, left perturbation, 6×6.
-    #[serde(
-        default,
-        with = "super::covariance_serde",
-        skip_serializing_if = "Option::is_none"
-    )]
     pub covariance: Option<Matrix6>,
 }
 

@@ -1,0 +1,187 @@
+//! A [`Sample`] on disk: the registration file of framereg-core
+//! ([`RegistrationFile`], schema `framereg-registration`), which `framereg
+//! register -o` and `framereg average` write. The conversions both ways, and the
+//! serde layouts `Sample` reads.
+//!
+//! A `Sample` serialises as a registration file of the current version (row-major
+//! rotation, `scale`, `covariance` when it has one). It deserialises from
+//! - a registration file of any version framereg-core reads, with its checks
+//!   (proper rotation, positive scale, symmetric covariance; the covariance may
+//!   also be nalgebra's flat column-major list of 36), or
+//! - the layout `Sample` and [`Average`](super::Average) had before the schema,
+//!   still what `Average` serialises to: `target_from_source` as nalgebra writes
+//!   an isometry, `{"rotation": [x, y, z, w], "translation": [x, y, z]}` (a unit
+//!   quaternion, scalar last), so that an average read back as a sample keeps its
+//!   bits.
+
+use framereg_core::{Isometry3, RegistrationFile, RegistrationFileError, RigidTransform};
+use serde::Deserialize;
+
+use super::sample::Sample;
+use crate::se3::Matrix6;
+
+impl From<&Sample> for RegistrationFile {
+    /// The sample as a registration file of the current version (no method, no
+    /// unit, no report).
+    fn from(sample: &Sample) -> Self {
+        let file = RegistrationFile::new(&sample.target_from_source, sample.scale);
+        match &sample.covariance {
+            Some(covariance) => file.with_covariance(rows(covariance)),
+            None => file,
+        }
+    }
+}
+
+impl From<Sample> for RegistrationFile {
+    fn from(sample: Sample) -> Self {
+        RegistrationFile::from(&sample)
+    }
+}
+
+impl TryFrom<&RegistrationFile> for Sample {
+    type Error = RegistrationFileError;
+
+    /// The checked transform, scale and covariance of a registration file.
+    ///
+    /// ```
+    /// use framereg_core::{Isometry3, RegistrationFile};
+    /// use framereg_fusion::average::Sample;
+    /// let file = RegistrationFile::new(&Isometry3::translation(1.0, 2.0, 3.0), 1.5);
+    /// let sample = Sample::try_from(&file)?;
+    /// assert_eq!(sample.scale, 1.5);
+    /// assert_eq!(sample.target_from_source, Isometry3::translation(1.0, 2.0, 3.0));
+    /// # Ok::<(), framereg_core::RegistrationFileError>(())
+    /// ```
+    fn try_from(file: &RegistrationFile) -> Result<Self, RegistrationFileError> {
+        file.validate()?;
+        let sample = Sample::new(file.isometry()?).with_scale(file.scale);
+        Ok(match &file.covariance {
+            Some(covariance) => sample.with_covariance(Matrix6::from_fn(|i, j| covariance[i][j])),
+            None => sample,
+        })
+    }
+}
+
+/// A 6×6 matrix row by row.
+pub(crate) fn rows(matrix: &Matrix6) -> [[f64; 6]; 6] {
+    [0, 1, 2, 3, 4, 5].map(|i| [0, 1, 2, 3, 4, 5].map(|j| matrix[(i, j)]))
+}
+
+/// The two ways a transform is laid out: the schema's matrix, or nalgebra's
+/// quaternion (the layout before the schema).
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum TransformLayout {
+    Schema(RigidTransform),
+    Quaternion(Isometry3),
+}
+
+/// The fields a sample reads; any other field (a registration's report) is
+/// ignored.
+#[derive(Deserialize)]
+pub(crate) struct SampleFields {
+    #[serde(default)]
+    schema: Option<String>,
+    #[serde(default)]
+    version: Option<u64>,
+    target_from_source: TransformLayout,
+    #[serde(default = "unit_scale")]
+    scale: f64,
+    #[serde(default, with = "super::covariance_serde")]
+    covariance: Option<Matrix6>,
+}
+
+fn unit_scale() -> f64 {
+    1.0
+}
+
+impl TryFrom<SampleFields> for Sample {
+    type Error = RegistrationFileError;
+
+    fn try_from(fields: SampleFields) -> Result<Self, RegistrationFileError> {
+        match fields.target_from_source {
+            TransformLayout::Schema(target_from_source) => {
+                let file = RegistrationFile {
+                    schema: fields
+                        .schema
+                        .unwrap_or_else(|| framereg_core::registration_file::SCHEMA.to_string()),
+                    version: fields.version.unwrap_or(0),
+                    method: None,
+                    unit: None,
+                    target_from_source,
+                    scale: fields.scale,
+                    covariance: fields.covariance.as_ref().map(rows),
+                    report: serde_json::Map::new(),
+                };
+                Sample::try_from(&file)
+            }
+            TransformLayout::Quaternion(target_from_source) => Ok(Sample {
+                target_from_source,
+                scale: fields.scale,
+                covariance: fields.covariance,
+            }),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use framereg_core::Vector3;
+
+    #[test]
+    fn a_sample_is_written_as_a_registration_file_and_read_back() {
+        let mut covariance = Matrix6::identity() * 1e-6;
+        covariance[(0, 3)] = 2e-7;
+        covariance[(3, 0)] = 2e-7;
+        let sample = Sample::new(Isometry3::new(
+            Vector3::new(600.0, -150.0, 20.0),
+            Vector3::new(0.1, -0.2, 0.7),
+        ))
+        .with_scale(1.25)
+        .with_covariance(covariance);
+        let text = serde_json::to_string(&sample).unwrap();
+        let value: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(value["schema"], "framereg-registration");
+        assert_eq!(value["version"], 1);
+        assert_eq!(
+            value["target_from_source"]["rotation"][2]
+                .as_array()
+                .unwrap()
+                .len(),
+            3
+        );
+        assert_eq!(value["covariance"][0][3], 2e-7);
+        let file = RegistrationFile::from_json(&text).unwrap();
+        let back: Sample = serde_json::from_str(&text).unwrap();
+        assert_eq!(back, Sample::try_from(&file).unwrap());
+        assert_eq!(back.scale, 1.25);
+        assert_eq!(back.covariance, Some(covariance));
+        assert_eq!(
+            back.target_from_source.translation,
+            sample.target_from_source.translation
+        );
+        assert!(
+            back.target_from_source
+                .rotation
+                .angle_to(&sample.target_from_source.rotation)
+                < 1e-15
+        );
+    }
+
+    #[test]
+    fn a_sample_refuses_what_the_registration_file_refuses() {
+        let mirror = r#"{"target_from_source": {"rotation": [[1, 0, 0], [0, 1, 0], [0, 0, -1]],
+                         "translation": [0, 0, 0]}}"#;
+        let error = serde_json::from_str::<Sample>(mirror).unwrap_err();
+        assert!(error.to_string().contains("not a rotation"), "{error}");
+        let newer = r#"{"schema": "framereg-registration", "version": 9,
+                        "target_from_source": {"rotation": [[1, 0, 0], [0, 1, 0], [0, 0, 1]],
+                         "translation": [0, 0, 0]}}"#;
+        let error = serde_json::from_str::<Sample>(newer).unwrap_err();
+        assert!(error.to_string().contains("version 9"), "{error}");
+        let mut sample = Sample::new(Isometry3::identity());
+        sample.scale = f64::NAN;
+        assert!(serde_json::to_string(&sample).is_err());
+    }
+}
