@@ -6,25 +6,26 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use serde::Serialize;
 
-use framereg::core::Matrix4;
+use framereg::core::{Matrix4, RegistrationFile};
 use framereg_fusion::average::{self, Average, Sample};
 
 use super::args::parse_param;
 use super::csv_input::display_name;
 use super::error::{CliError, Location};
-use super::json_input::read_json;
-use super::output::{check_files, print, to_json, warn, warnings_section, write_atomically};
-use super::registration_file::{RegistrationFile, RigidTransform};
+use super::output::{check_files, print, warn, warnings_section, write_atomically};
+use super::registration_file::{load, located, render};
 use super::report::{fixed, matrix4, transform_block};
 
 pub const LONG_ABOUT: &str = "\
 Average several registrations of the same frames into one rigid transform.
 
 Each REG.json is a registration file as `framereg register -o FILE` (or --json) \
-writes it: only target_from_source {rotation, translation} is required; scale is \
-used when present, and so is a covariance (six rows of six numbers, ordered \
-[rotation, translation], left perturbation in the target frame). The result is \
-printed in the same layout, so it can be used by `framereg convert --registration` \
+writes it (schema framereg-registration, any version up to 1, or the files \
+written before versions): only target_from_source {rotation, translation} is \
+required; scale is used when present, and so is a covariance (six rows of six \
+numbers, ordered [rotation, translation], left perturbation in the target \
+frame). Files that declare different units are refused. The result is a \
+registration file too, so it can be used by `framereg convert --registration` \
 or averaged again.
 
 Methods (--method):
@@ -54,8 +55,10 @@ Examples:
   framereg average a.json b.json --method elementwise     # the paper's mean, with its defect
   framereg average a.json b.json --method karcher -o mean.json
 
-JSON fields: method, n_inputs, inputs, weights, target_from_source {rotation (3x3, \
-row-major), translation}, scale, covariance (when fused), iterations, spread \
+JSON fields (a registration file, schema framereg-registration version 1): \
+schema, version, method, unit (the inputs' unit; null when none declares one), \
+target_from_source {rotation (3x3, row-major), translation}, scale, covariance \
+(when fused), n_inputs, inputs, weights, iterations, spread \
 {max_rotation_deg, rms_rotation_deg, max_translation, rms_translation}, \
 element_wise {matrix (4x4 rows), orthogonality_defect, determinant} (elementwise \
 only), extra, diagnostics {warnings}.";
@@ -119,17 +122,13 @@ struct Diagnostics {
     warnings: Vec<String>,
 }
 
-/// The averaged registration, in the layout of a registration file.
+/// What `average` reports in its registration file beside the map (the schema's
+/// report fields).
 #[derive(Debug, Serialize)]
-struct AverageFile {
-    method: String,
+struct AverageReport {
     n_inputs: usize,
     inputs: Vec<String>,
     weights: Option<Vec<f64>>,
-    target_from_source: RigidTransform,
-    scale: f64,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    covariance: Option<[[f64; 6]; 6]>,
     iterations: usize,
     spread: SpreadJson,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -167,11 +166,13 @@ pub fn run(args: &AverageArgs) -> Result<(), CliError> {
             args.registrations.len()
         )));
     }
-    let samples = args
+    let loaded = args
         .registrations
         .iter()
         .map(|path| load_sample(path))
         .collect::<Result<Vec<_>, _>>()?;
+    let unit = common_unit(&loaded)?;
+    let samples: Vec<Sample> = loaded.iter().map(|(_, sample, _)| *sample).collect();
     let mean = averager
         .average(&samples, args.weights.as_deref())
         .map_err(|e| match CliError::from(e) {
@@ -182,16 +183,10 @@ pub fn run(args: &AverageArgs) -> Result<(), CliError> {
         })?;
 
     let warnings = describe_warnings(&mean);
-    let file = AverageFile {
-        method: mean.method.clone(),
+    let report = AverageReport {
         n_inputs: samples.len(),
         inputs: args.registrations.iter().map(|p| display_name(p)).collect(),
         weights: args.weights.clone(),
-        target_from_source: RigidTransform::from_isometry(&mean.target_from_source),
-        scale: mean.scale,
-        covariance: mean
-            .covariance
-            .map(|c| [0, 1, 2, 3, 4, 5].map(|i| [0, 1, 2, 3, 4, 5].map(|j| c[(i, j)]))),
         iterations: mean.iterations,
         spread: SpreadJson {
             max_rotation_deg: mean.spread.max_rotation.to_degrees(),
@@ -209,7 +204,14 @@ pub fn run(args: &AverageArgs) -> Result<(), CliError> {
             warnings: warnings.clone(),
         },
     };
-    let json = to_json(&file)?;
+    let mut file = RegistrationFile::from(&mean.to_sample()).with_method(mean.method.clone());
+    if let Some(unit) = unit {
+        file = file.with_unit(unit);
+    }
+    let file = file
+        .with_report(&report)
+        .map_err(|e| CliError::Failed(format!("cannot write the registration file: {e}")))?;
+    let json = render(&file)?;
     if let Some(path) = &args.output {
         write_atomically(path, json.as_bytes())?;
     }
@@ -220,11 +222,11 @@ pub fn run(args: &AverageArgs) -> Result<(), CliError> {
         }
     } else {
         warn(&warnings);
-        let mut report = readable_report(&mean, &file, &warnings);
+        let mut text = readable_report(&mean, &report, &warnings);
         if let Some(path) = &args.output {
-            report.push_str(&format!("\nJSON written to {}\n", path.display()));
+            text.push_str(&format!("\nJSON written to {}\n", path.display()));
         }
-        print(&report)?;
+        print(&text)?;
     }
     Ok(())
 }
@@ -234,44 +236,33 @@ fn rows(matrix: &Matrix4) -> [[f64; 4]; 4] {
     [0, 1, 2, 3].map(|i| [0, 1, 2, 3].map(|j| matrix[(i, j)]))
 }
 
-/// Reads one registration file as a [`Sample`]: the rigid part and scale checked
-/// as `framereg convert` checks them, and the covariance when present.
-fn load_sample(path: &Path) -> Result<Sample, CliError> {
+/// Reads one registration file as a [`Sample`] (the file named in its
+/// errors), with its name and declared unit.
+fn load_sample(path: &Path) -> Result<(String, Sample, Option<String>), CliError> {
     let name = display_name(path);
-    let value: serde_json::Value = read_json(path, "a registration file")?;
-    let file: RegistrationFile = serde_json::from_value(value.clone()).map_err(|error| {
-        CliError::input(
-            Location::file(&name),
-            format!("not a registration file: {error}"),
-        )
-    })?;
-    let target_from_source = file
-        .target_from_source
-        .to_isometry()
-        .map_err(|message| CliError::input(Location::file(&name), message))?;
-    if !(file.scale.is_finite() && file.scale > 0.0) {
-        return Err(CliError::input(
-            Location::file(&name),
-            format!("scale must be a positive finite number, got {}", file.scale),
-        ));
-    }
-    let sample = Sample::new(target_from_source).with_scale(file.scale);
-    match value.get("covariance") {
-        None | Some(serde_json::Value::Null) => Ok(sample),
-        Some(covariance) => {
-            let mut layout = serde_json::to_value(sample).map_err(|e| {
-                CliError::Failed(format!("{name}: cannot convert the registration: {e}"))
-            })?;
-            if let Some(object) = layout.as_object_mut() {
-                object.insert("covariance".to_string(), covariance.clone());
-            }
-            serde_json::from_value::<Sample>(layout).map_err(|error| {
-                CliError::input(
-                    Location::file(&name),
-                    format!("covariance is not a 6x6 matrix (six rows of six numbers): {error}"),
-                )
-            })
-        }
+    let loaded = load(path)?;
+    let sample = Sample::try_from(&loaded.file).map_err(|e| located(&name, &e))?;
+    Ok((name, sample, loaded.file.unit))
+}
+
+/// The unit the inputs declare (`None` when none does); inputs that declare two
+/// different units cannot be averaged.
+fn common_unit(loaded: &[(String, Sample, Option<String>)]) -> Result<Option<String>, CliError> {
+    let mut declared = loaded
+        .iter()
+        .filter_map(|(name, _, unit)| unit.as_ref().map(|unit| (name, unit)));
+    let Some((first_name, first_unit)) = declared.next() else {
+        return Ok(None);
+    };
+    match declared.find(|(_, unit)| unit != &first_unit) {
+        Some((name, unit)) => Err(CliError::input(
+            Location::file(name),
+            format!(
+                "the registration is in {unit:?} but {first_name} is in {first_unit:?}; \
+                 express them in one unit before averaging"
+            ),
+        )),
+        None => Ok(Some(first_unit.clone())),
     }
 }
 
@@ -297,7 +288,7 @@ fn describe_warnings(mean: &Average) -> Vec<String> {
 }
 
 /// The readable report.
-fn readable_report(mean: &Average, file: &AverageFile, warnings: &[String]) -> String {
+fn readable_report(mean: &Average, file: &AverageReport, warnings: &[String]) -> String {
     let mut out = String::new();
     let weighted = if file.weights.is_some() {
         ", weighted"

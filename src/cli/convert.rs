@@ -14,7 +14,7 @@ use super::csv_input::display_name;
 use super::error::CliError;
 use super::json_input::read_json;
 use super::output::{print, to_json};
-use super::registration_file::RegistrationFile;
+use super::registration_file::load;
 use super::report::pose_values;
 
 pub const LONG_ABOUT: &str = "\
@@ -22,9 +22,13 @@ Map a pose from the source frame into the target frame through a registration \
 (the paper's Eq. 12, pose_N = H(N<-R) * pose_R), or from the target frame back \
 into the source frame with --inverse (Eq. 13, pose_R = H(N<-R)^-1 * pose_N).
 
-The registration is the JSON that `framereg register -o FILE` (or --json) wrote; \
-only its target_from_source {rotation, translation} is required, and its scale is \
-used when present (position s*R*p + t). The pose is read and printed in the same \
+The registration is a registration file as `framereg register -o FILE` (or \
+--json, or `framereg average`) writes it (schema framereg-registration, any \
+version up to 1, or the files written before versions); only its \
+target_from_source {rotation, translation} is required, and its scale is used \
+when present (position s*R*p + t). A rotation must be orthonormal with \
+determinant +1 to within 1e-6 (|R^T R - I|); one written with fewer digits is \
+made orthonormal. The pose is read and printed in the same \
 convention (default xyzrpy: x, y, z, roll, pitch, yaw in degrees). The output \
 numbers are printed in the shortest form that reads back to the same value \
 (never with an exponent, which pendants may not read; --decimals N rounds them), \
@@ -120,7 +124,7 @@ pub fn run(args: &ConvertArgs) -> Result<(), CliError> {
     };
     let mapped = match (&args.registration, &args.model) {
         (Some(path), _) => {
-            let registration = RegistrationFile::load(path)?;
+            let registration = load(path)?;
             if args.inverse {
                 registration.inverse_map_pose(pose.as_isometry())
             } else {

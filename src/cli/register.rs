@@ -3,15 +3,18 @@
 use std::path::PathBuf;
 
 use clap::Args;
+use serde::Serialize;
 
-use framereg::core::{Degeneracy, Frame, Registration, RegistrationError, Warning};
+use framereg::core::{
+    Degeneracy, Frame, Registration, RegistrationError, RegistrationFile, Warning,
+};
 use framereg::estimate::{Problem, registry};
 
 use super::args::parse_param;
 use super::csv_input::{PAIR_COLUMNS, PairsFile, read_pairs};
 use super::error::{CliError, Location};
-use super::output::{check_files, print, to_json, warn, warnings_section, write_atomically};
-use super::registration_file::RegistrationFile;
+use super::output::{check_files, print, warn, warnings_section, write_atomically};
+use super::registration_file::render;
 use super::report::{Table, fixed, transform_block};
 
 /// Up to this many pairs the readable report lists every residual.
@@ -57,8 +60,9 @@ A minimal PAIRS.csv:
   150,0,0,706.066,256.066,0
   0,150,0,493.934,256.066,0
 
-JSON fields: method, n_pairs, target_from_source {rotation (3x3, row-major), \
-translation}, scale, rms, max_residual, residuals (input order), inliers (null \
+JSON fields (a registration file, schema framereg-registration version 1): \
+schema, version, method, unit (null: undeclared), target_from_source {rotation \
+(3x3, row-major), translation}, scale, n_pairs, rms, max_residual, residuals (input order), inliers (null \
 unless the method classifies or some weights are 0; rms and max_residual are \
 over the inliers then), weights (a robust method's final per-pair \
 weights; null otherwise), diagnostics (warnings as strings, geometry, \
@@ -128,11 +132,10 @@ pub fn run(args: &RegisterArgs) -> Result<(), CliError> {
             warnings.push(message);
         }
     }
-    let file = RegistrationFile::from_registration(
+    let json = render(&registration_file(
         &registration,
         diagnostics_json(&registration, &warnings)?,
-    );
-    let json = to_json(&file)?;
+    )?)?;
     warn(&warnings);
     if let Some(path) = &args.output {
         write_atomically(path, json.as_bytes())?;
@@ -149,6 +152,39 @@ pub fn run(args: &RegisterArgs) -> Result<(), CliError> {
         print(&report)?;
     }
     Ok(())
+}
+
+/// What `register` reports in its registration file beside the map (the schema's
+/// report fields).
+#[derive(Debug, Serialize)]
+struct RegisterReport<'a> {
+    n_pairs: usize,
+    rms: f64,
+    max_residual: f64,
+    residuals: &'a [f64],
+    inliers: &'a Option<Vec<bool>>,
+    weights: &'a Option<Vec<f64>>,
+    diagnostics: serde_json::Value,
+}
+
+/// The registration file of a registration: the map, the method, no declared
+/// unit, and the fit's report with the diagnostics already rendered.
+fn registration_file(
+    registration: &Registration,
+    diagnostics: serde_json::Value,
+) -> Result<RegistrationFile, CliError> {
+    RegistrationFile::new(&registration.target_from_source, registration.scale)
+        .with_method(registration.method.clone())
+        .with_report(&RegisterReport {
+            n_pairs: registration.residuals.len(),
+            rms: registration.rms(),
+            max_residual: registration.max_residual(),
+            residuals: &registration.residuals,
+            inliers: &registration.inliers,
+            weights: &registration.weights,
+            diagnostics,
+        })
+        .map_err(|e| CliError::Failed(format!("cannot write the registration file: {e}")))
 }
 
 /// The diagnostics as JSON: core's structured figures, with `warnings` replaced
