@@ -1,6 +1,7 @@
-//! JSON input files (registrations, fusion models) read with located errors: a
-//! syntax or shape error names the file, the line and the column, as the CSV
-//! reader does.
+//! JSON input files other than registration files (fusion models) read with
+//! located errors: a syntax or shape error names the file, the line and the
+//! column, as the CSV reader does. Registration files have their own reader with
+//! the schema's checks ([`registration_file::load`](super::registration_file::load)).
 
 use std::path::Path;
 
@@ -10,7 +11,7 @@ use super::csv_input::{display_name, read_text};
 use super::error::{CliError, Location};
 
 /// Reads `path` (`-` for standard input) and parses it as a `T`; `what` names the
-/// kind of file in the message ("a registration file").
+/// kind of file in the message ("a fusion model file").
 ///
 /// # Errors
 /// An unreadable file, or JSON that does not parse as a `T`: `not WHAT: …` at the
