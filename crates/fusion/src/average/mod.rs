@@ -66,7 +66,7 @@ mod median;
 mod prepared;
 mod registry;
 mod sample;
-mod sample_file;
+pub(crate) mod sample_file;
 mod workspace;
 
 pub use biinvariant::BiInvariant;

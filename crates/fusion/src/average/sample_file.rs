@@ -124,6 +124,67 @@ impl TryFrom<SampleFields> for Sample {
     }
 }
 
+/// The layout that model files (`FusionModel`: seats, error fields) keep for the
+/// registration they embed: nalgebra's quaternion layout, as before the schema,
+/// because a rotation matrix written and read back is not the same quaternion to
+/// the bit, and a model must load back to the same answers. Reading accepts both
+/// layouts, as [`Sample`] does.
+pub(crate) mod quaternion_layout {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    use super::{Isometry3, Matrix6, Sample};
+
+    #[derive(Serialize)]
+    struct QuaternionFields<'a> {
+        target_from_source: &'a Isometry3,
+        #[serde(skip_serializing_if = "is_unit")]
+        scale: f64,
+        #[serde(
+            with = "crate::average::covariance_serde",
+            skip_serializing_if = "Option::is_none"
+        )]
+        covariance: Option<Matrix6>,
+    }
+
+    fn is_unit(scale: &f64) -> bool {
+        *scale == 1.0
+    }
+
+    /// Writes `sample` with its unit quaternion; refuses a non-finite number.
+    pub(crate) fn serialize<S: Serializer>(
+        sample: &Sample,
+        serializer: S,
+    ) -> Result<S::Ok, S::Error> {
+        let t = &sample.target_from_source;
+        let finite = t
+            .rotation
+            .coords
+            .iter()
+            .chain(t.translation.vector.iter())
+            .chain(std::iter::once(&sample.scale))
+            .chain(sample.covariance.iter().flat_map(|c| c.iter()))
+            .all(|v| v.is_finite());
+        if !finite {
+            return Err(serde::ser::Error::custom(
+                "the registration holds a non-finite number; a model file holds finite numbers only",
+            ));
+        }
+        QuaternionFields {
+            target_from_source: t,
+            scale: sample.scale,
+            covariance: sample.covariance,
+        }
+        .serialize(serializer)
+    }
+
+    /// Reads either layout (see [`Sample`]).
+    pub(crate) fn deserialize<'de, D: Deserializer<'de>>(
+        deserializer: D,
+    ) -> Result<Sample, D::Error> {
+        Sample::deserialize(deserializer)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

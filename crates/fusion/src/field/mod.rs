@@ -123,6 +123,7 @@ pub struct ErrorFieldModel<F> {
     /// The registry name of the estimator of the global registration.
     pub method: String,
     /// The global registration.
+    #[serde(with = "crate::average::sample_file::quaternion_layout")]
     pub global: Sample,
     /// RMS residual of the global registration over the training pairs (what the
     /// field starts from).

@@ -151,6 +151,7 @@ impl Default for SeatConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SeatCorrections {
     /// The global registration the seats correct.
+    #[serde(with = "crate::average::sample_file::quaternion_layout")]
     pub global: Sample,
     /// The seats, in input order.
     pub seats: Vec<Seat>,
