@@ -38,6 +38,11 @@
 //! once, fits, and returns the rich [`Registration`] with the same transform to the
 //! bit. Composite methods call `fit` in their inner loops.
 //!
+//! ## Files
+//! A registration on disk is a [`RegistrationFile`]: one versioned JSON schema
+//! that every framereg command and crate reads and writes
+//! ([`registration_file`]).
+//!
 //! ## Errors and panics
 //! Anything that depends on the caller's data is a [`RegistrationError`] carrying
 //! the numbers (which pair, which frame, how degenerate). Functions panic only on
@@ -78,6 +83,7 @@ pub mod pose;
 pub mod problem;
 pub mod reflection;
 pub mod registration;
+pub mod registration_file;
 pub mod stats;
 #[cfg(feature = "testkit")]
 pub mod testkit;
@@ -100,6 +106,7 @@ pub use pair::PointPair;
 pub use problem::{DEFAULT_SEED, Problem};
 pub use reflection::{ReflectionCause, ReflectionReport};
 pub use registration::Registration;
+pub use registration_file::{RegistrationFile, RegistrationFileError, RigidTransform};
 pub use triangle::TriangleGeometry;
 
 /// Compile-time check that the public data types can cross threads.
