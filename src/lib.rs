@@ -14,7 +14,7 @@
 //! |---|---|
 //! | [`estimate`] | point pairs, problems, the `Estimator` trait, registrations, errors, the estimators and their registry |
 //! | [`pose`] | poses in the robot vendors' conventions (`xyzrpy`, `ur`, `kuka`, `fanuc`, `abb`, `matrix`) |
-//! | [`stats`] | summaries, correlation, the two-sample Kolmogorov–Smirnov test |
+//! | [`stats`] | summaries, correlation, the two-sample Kolmogorov–Smirnov test (`framereg-bench`) |
 //! | [`metrics`] | rotation and translation errors between transforms, residuals |
 //! | [`demo`] | the seeded demonstration data set behind `framereg demo` |
 //! | [`acquire`] | point pairs from force/torque contacts, repeated readings, pose streams, pendant transcriptions (`framereg-acquire`) |
@@ -83,9 +83,9 @@ pub mod pose {
 }
 
 /// Statistics: summaries, correlation, the two-sample Kolmogorov–Smirnov test
-/// (re-exported from [`framereg_core::stats`]).
+/// (re-exported from [`framereg_bench::stats`]).
 pub mod stats {
-    pub use framereg_core::stats::*;
+    pub use framereg_bench::stats::*;
 }
 
 /// Error metrics between transforms (re-exported from [`framereg_core::metrics`]).

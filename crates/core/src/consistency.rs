@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 use crate::diagnostics::INCONSISTENCY_WARNING;
 use crate::math::Point3;
 use crate::problem::Problem;
-use crate::stats::upper_median_in_place;
+use crate::select::upper_median_in_place;
 
 /// Up to this many pairs, every pairwise distance is compared.
 pub const ALL_PAIRS_LIMIT: usize = 64;

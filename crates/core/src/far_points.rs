@@ -29,7 +29,7 @@ use crate::error::Frame;
 use crate::geometry::coordinate_median;
 use crate::math::Point3;
 use crate::problem::Problem;
-use crate::stats::upper_median_in_place;
+use crate::select::upper_median_in_place;
 
 /// A point further than this many median distances from the median point is
 /// *far* (a median distance is the typical distance of a point from the middle

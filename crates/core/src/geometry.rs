@@ -133,7 +133,7 @@ impl PointSetGeometry {
 }
 
 /// The coordinate-wise upper median of `points` (each axis by
-/// [`upper_median_in_place`](crate::stats::upper_median_in_place)), `None` when
+/// [`upper_median_in_place`](crate::select::upper_median_in_place)), `None` when
 /// there is none: a point inside the range of the others that fewer than half of
 /// them, lying anywhere, cannot move out of it — the reference for sums that must
 /// keep their digits, and the middle of a set for telling its far points.
@@ -153,7 +153,7 @@ pub fn coordinate_median(points: &[Point3]) -> Option<Point3> {
     let mut median_of = |axis: usize| {
         values.clear();
         values.extend(points.iter().map(|point| point[axis]));
-        crate::stats::upper_median_in_place(&mut values)
+        crate::select::upper_median_in_place(&mut values)
     };
     Some(Point3::new(median_of(0)?, median_of(1)?, median_of(2)?))
 }

@@ -3,8 +3,11 @@
 //! The vocabulary of framereg: point pairs, the [`Estimator`] trait and its rich
 //! [`Registration`] result, the one [`RegistrationError`], the checks every
 //! estimator runs before fitting ([`Diagnostics`]), poses in the robot vendors'
-//! conventions ([`pose`]), error metrics ([`metrics`]) and statistics ([`stats`]).
-//! The methods themselves live in `framereg-estimators`.
+//! conventions ([`pose`]) and error metrics ([`metrics`]). The methods
+//! themselves live in `framereg-estimators`; whatever compares methods (the
+//! statistics such as the two-sample KS test, seeded scenarios, timers) lives in
+//! `framereg-bench`. The one order statistic the pre-fit checks need, the upper
+//! median, is plain selection ([`select`]).
 //!
 //! ## Frames: `b_from_a`
 //! A transform is named for what it does: `target_from_source` maps source-frame
@@ -69,7 +72,7 @@ pub mod pose;
 pub mod problem;
 pub mod reflection;
 pub mod registration;
-pub mod stats;
+pub mod select;
 #[cfg(feature = "testkit")]
 pub mod testkit;
 pub mod triangle;

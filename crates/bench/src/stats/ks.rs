@@ -30,13 +30,13 @@ pub const KS_MAX_AUTO_N: usize = 10_000;
 /// # Example
 ///
 /// ```
-/// use framereg_core::stats::Alternative;
+/// use framereg_bench::stats::Alternative;
 ///
 /// let alt: Alternative = "less".parse()?;
 /// assert_eq!(alt, Alternative::Less);
 /// assert_eq!(Alternative::TwoSided.to_string(), "two-sided");
 /// assert_eq!(Alternative::default(), Alternative::TwoSided);
-/// # Ok::<(), framereg_core::stats::StatsError>(())
+/// # Ok::<(), framereg_bench::stats::StatsError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -58,7 +58,7 @@ impl Alternative {
     /// # Example
     ///
     /// ```
-    /// use framereg_core::stats::Alternative;
+    /// use framereg_bench::stats::Alternative;
     ///
     /// assert_eq!(Alternative::Greater.as_str(), "greater");
     /// ```
@@ -104,11 +104,11 @@ impl FromStr for Alternative {
 /// # Example
 ///
 /// ```
-/// use framereg_core::stats::KsMode;
+/// use framereg_bench::stats::KsMode;
 ///
 /// assert_eq!("asymp".parse::<KsMode>()?, KsMode::Asymp);
 /// assert_eq!(KsMode::default().to_string(), "auto");
-/// # Ok::<(), framereg_core::stats::StatsError>(())
+/// # Ok::<(), framereg_bench::stats::StatsError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -137,7 +137,7 @@ impl KsMode {
     /// # Example
     ///
     /// ```
-    /// use framereg_core::stats::KsMode;
+    /// use framereg_bench::stats::KsMode;
     ///
     /// assert_eq!(KsMode::Exact.as_str(), "exact");
     /// ```
@@ -179,7 +179,7 @@ impl FromStr for KsMode {
 /// asymptotic one was returned (SciPy emits a `RuntimeWarning` then):
 ///
 /// ```
-/// use framereg_core::stats::{Alternative, KsMode, ks_2samp};
+/// use framereg_bench::stats::{Alternative, KsMode, ks_2samp};
 ///
 /// // One-sided, unequal sizes: the lattice-path count C(1401, 700)
 /// // overflows a double, so the exact computation fails.
@@ -193,7 +193,7 @@ impl FromStr for KsMode {
 /// // Two-sided, the same samples: exact works, nothing fell back.
 /// let r = ks_2samp(&a, &b, Alternative::TwoSided, KsMode::Exact)?;
 /// assert_eq!((r.mode, r.exact_fallback), (KsMode::Exact, None));
-/// # Ok::<(), framereg_core::stats::StatsError>(())
+/// # Ok::<(), framereg_bench::stats::StatsError>(())
 /// ```
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[non_exhaustive]
@@ -321,7 +321,7 @@ pub struct KsResult {
 /// # Example
 ///
 /// ```
-/// use framereg_core::stats::{Alternative, KsMode, ks_2samp};
+/// use framereg_bench::stats::{Alternative, KsMode, ks_2samp};
 ///
 /// let a = [0.61, 0.29, 0.06, 0.59, -1.73, -0.74, 0.51, -0.56, 0.39, 1.64];
 /// let b = [2.32, 1.08, 1.97, 1.45, 0.95, 3.28, 0.31, 2.05, 1.69, 1.76];
@@ -345,7 +345,7 @@ pub struct KsResult {
 /// assert_eq!(asymp.statistic_location, 8.0);
 /// let exact = ks_2samp(&a, &b, Alternative::TwoSided, KsMode::Exact)?;
 /// assert_eq!(exact.statistic, 0.7);
-/// # Ok::<(), framereg_core::stats::StatsError>(())
+/// # Ok::<(), framereg_bench::stats::StatsError>(())
 /// ```
 pub fn ks_2samp(
     a: &[f64],

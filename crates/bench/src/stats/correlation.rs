@@ -30,14 +30,14 @@ use super::moments::{CompensatedSum, first_pass_deviations};
 /// # Example
 ///
 /// ```
-/// use framereg_core::stats::pearson;
+/// use framereg_bench::stats::pearson;
 ///
 /// let distance = [100.0, 200.0, 300.0, 400.0];
 /// let error = [1.0, 2.1, 2.9, 4.2];
 /// let r = pearson(&distance, &error)?;
 /// assert!(r > 0.99);
 /// assert_eq!(pearson(&[1.0, 2.0, 3.0], &[3.0, 2.0, 1.0])?, -1.0);
-/// # Ok::<(), framereg_core::stats::StatsError>(())
+/// # Ok::<(), framereg_bench::stats::StatsError>(())
 /// ```
 pub fn pearson(a: &[f64], b: &[f64]) -> Result<f64, StatsError> {
     check_pairs(a, b, "pearson")?;
@@ -59,7 +59,7 @@ pub fn pearson(a: &[f64], b: &[f64]) -> Result<f64, StatsError> {
 /// # Example
 ///
 /// ```
-/// use framereg_core::stats::spearman;
+/// use framereg_bench::stats::spearman;
 ///
 /// // Any increasing relation has ρ = 1, however non-linear.
 /// let x = [1.0, 2.0, 3.0, 4.0, 5.0];
@@ -68,7 +68,7 @@ pub fn pearson(a: &[f64], b: &[f64]) -> Result<f64, StatsError> {
 /// // Ties get average ranks.
 /// let rho = spearman(&[1.0, 2.0, 2.0, 3.0], &[1.0, 3.0, 2.0, 4.0])?;
 /// assert!((rho - 0.948_683_298_050_513_9).abs() < 1e-15);
-/// # Ok::<(), framereg_core::stats::StatsError>(())
+/// # Ok::<(), framereg_bench::stats::StatsError>(())
 /// ```
 pub fn spearman(a: &[f64], b: &[f64]) -> Result<f64, StatsError> {
     check_pairs(a, b, "spearman")?;
@@ -86,7 +86,7 @@ pub fn spearman(a: &[f64], b: &[f64]) -> Result<f64, StatsError> {
 /// # Example
 ///
 /// ```
-/// use framereg_core::stats::ranks;
+/// use framereg_bench::stats::ranks;
 ///
 /// assert_eq!(ranks(&[10.0, 30.0, 20.0, 20.0]), vec![1.0, 4.0, 2.5, 2.5]);
 /// assert!(ranks(&[]).is_empty());

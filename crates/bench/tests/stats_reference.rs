@@ -1,4 +1,4 @@
-//! Reference values from SciPy for `framereg_core::stats`.
+//! Reference values from SciPy for `framereg_bench::stats`.
 //!
 //! Every literal below was computed by hand, once, with Python 3.11.7,
 //! **SciPy 1.17.1 and NumPy 2.4.6** (`scipy.stats.ks_2samp`,
@@ -51,7 +51,7 @@
 //! propagates NaN / accepts ±∞); `ks_2samp` two-sided asymptotic with
 //! `n_a = n_b = 1` uses `N = 1` where SciPy's `round(0.5) = 0` yields NaN.
 
-use framereg_core::stats::{
+use framereg_bench::stats::{
     Alternative, KS_MAX_AUTO_N, KsMode, Summary, ks_2samp, kstwo_sf, median, pearson, percentile,
     ranks, smirnov_sf, spearman,
 };
@@ -1481,7 +1481,7 @@ fn pvalue_tol(used: KsMode, alternative: Alternative, equal_sizes: bool) -> f64 
 
 /// Runs `call` on `a`, `b` and checks the statistic, its location and sign
 /// bit for bit, the mode used exactly, and the p-value to its tolerance.
-fn check_call(what: &str, a: &[f64], b: &[f64], call: Call) -> framereg_core::stats::KsResult {
+fn check_call(what: &str, a: &[f64], b: &[f64], call: Call) -> framereg_bench::stats::KsResult {
     let (alternative, mode, statistic, pvalue, location, sign, used) = call;
     let what = format!("{what} ({} vs {}), {alternative} {mode}", a.len(), b.len());
     let r = ks_2samp(a, b, alternative, mode).unwrap();

@@ -64,13 +64,13 @@ use super::smirnov::smirnov;
 /// # Example
 ///
 /// ```
-/// use framereg_core::stats::kstwo_sf;
+/// use framereg_bench::stats::kstwo_sf;
 ///
 /// // n = 1: D₁ = max(U, 1 − U) for uniform U, so P(D₁ ≥ d) = 2(1 − d).
 /// assert!((kstwo_sf(1, 0.75)? - 0.5).abs() < 1e-15);
 /// // scipy.stats.kstwo.sf(0.1, 100) = 0.2526927570063874
 /// assert!((kstwo_sf(100, 0.1)? - 0.252_692_757_006_387_4).abs() < 1e-15);
-/// # Ok::<(), framereg_core::stats::StatsError>(())
+/// # Ok::<(), framereg_bench::stats::StatsError>(())
 /// ```
 pub fn kstwo_sf(n: u64, d: f64) -> Result<f64, StatsError> {
     check_statistic(n, d)?;

@@ -57,13 +57,13 @@ const MAX_COMPUTE_N: u64 = 1_000_000;
 /// # Example
 ///
 /// ```
-/// use framereg_core::stats::smirnov_sf;
+/// use framereg_bench::stats::smirnov_sf;
 ///
 /// // n = 1: P(D⁺ ≥ d) = 1 − d.
 /// assert_eq!(smirnov_sf(1, 0.25)?, 0.75);
 /// // scipy.special.smirnov(5, 0.3) = 0.34282
 /// assert!((smirnov_sf(5, 0.3)? - 0.34282).abs() < 1e-15);
-/// # Ok::<(), framereg_core::stats::StatsError>(())
+/// # Ok::<(), framereg_bench::stats::StatsError>(())
 /// ```
 pub fn smirnov_sf(n: u64, d: f64) -> Result<f64, StatsError> {
     check_statistic(n, d)?;

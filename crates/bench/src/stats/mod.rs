@@ -14,6 +14,7 @@
 //! | mean, both std's, median, RMS, min, max, p95 | [`Summary::of`] | `np.mean`, `np.std`, `np.median`, `np.percentile` |
 //! | any percentile | [`percentile`] | `np.percentile(x, q)` (`method="linear"`) |
 //! | median | [`median`] | `np.median` |
+//! | upper median, in place, by selection | [`upper_median_in_place`] | `np.partition(x, n // 2)[n // 2]` |
 //! | linear association | [`pearson`] | `scipy.stats.pearsonr(a, b).statistic` |
 //! | monotone association | [`spearman`], [`ranks`] | `scipy.stats.spearmanr`, `scipy.stats.rankdata` |
 //! | do two error samples differ? | [`ks_2samp`] | `scipy.stats.ks_2samp` |
@@ -37,7 +38,7 @@
 //! # Comparing methods with the KS test
 //!
 //! ```
-//! use framereg_core::stats::{Alternative, KsMode, Summary, ks_2samp};
+//! use framereg_bench::stats::{Alternative, KsMode, Summary, ks_2samp};
 //!
 //! // Translation errors (mm) of two registration methods at the same sites.
 //! let short_hand = [8.1, 9.7, 4.2, 12.5, 7.7, 15.0, 6.3, 9.9];
@@ -46,7 +47,7 @@
 //! println!("{:.3} ± {:.3} mm (n − 1)", s.mean, s.std_sample.unwrap_or(0.0));
 //! let ks = ks_2samp(&short_hand, &long_hand, Alternative::TwoSided, KsMode::Auto)?;
 //! assert!(ks.pvalue < 0.05); // significantly different at α = 0.05
-//! # Ok::<(), framereg_core::stats::StatsError>(())
+//! # Ok::<(), framereg_bench::stats::StatsError>(())
 //! ```
 //!
 //! # Numerical care
@@ -80,20 +81,23 @@ mod pomeranz;
 mod smirnov;
 
 pub use correlation::{pearson, ranks, spearman};
-pub use descriptive::{Summary, median, percentile, upper_median_in_place};
+pub use descriptive::{Summary, median, percentile};
+/// The upper median by selection, shared with the pre-fit checks of
+/// `framereg-core` (one copy, re-exported here beside [`median`]).
+pub use framereg_core::select::upper_median_in_place;
 pub use kolmogorov::kstwo_sf;
 pub use ks::{Alternative, KS_MAX_AUTO_N, KsMode, KsResult, ks_2samp};
 pub use smirnov::smirnov_sf;
 
 /// Why a statistic could not be computed. Messages are lowercase and carry
 /// the numbers involved. It serialises like
-/// [`RegistrationError`](crate::RegistrationError) (the variant in `"error"`),
+/// [`RegistrationError`](framereg_core::RegistrationError) (the variant in `"error"`),
 /// but does not deserialise: its sample names are `&'static str`.
 ///
 /// # Example
 ///
 /// ```
-/// use framereg_core::stats::{StatsError, pearson};
+/// use framereg_bench::stats::{StatsError, pearson};
 ///
 /// let err = pearson(&[1.0, 2.0, 3.0], &[1.0, f64::NAN, 3.0]).unwrap_err();
 /// assert!(matches!(err, StatsError::NonFinite { sample: "b", index: 1, .. }));

@@ -67,7 +67,7 @@ impl Summary {
     /// # Example
     ///
     /// ```
-    /// use framereg_core::stats::Summary;
+    /// use framereg_bench::stats::Summary;
     ///
     /// let s = Summary::of(&[2.0, 4.0, 4.0, 4.0, 5.0, 5.0, 7.0, 9.0])?;
     /// assert_eq!(s.n, 8);
@@ -77,7 +77,7 @@ impl Summary {
     /// assert_eq!(s.median, 4.5);
     /// assert_eq!((s.min, s.max), (2.0, 9.0));
     /// assert!((s.p95 - 8.3).abs() < 1e-12);
-    /// # Ok::<(), framereg_core::stats::StatsError>(())
+    /// # Ok::<(), framereg_bench::stats::StatsError>(())
     /// ```
     pub fn of(data: &[f64]) -> Result<Summary, StatsError> {
         check_sample(data, "data")?;
@@ -127,14 +127,14 @@ impl Summary {
 /// # Example
 ///
 /// ```
-/// use framereg_core::stats::percentile;
+/// use framereg_bench::stats::percentile;
 ///
 /// let x = [1.0, 2.0, 3.0, 4.0];
 /// assert_eq!(percentile(&x, 50.0)?, 2.5);
 /// assert_eq!(percentile(&x, 100.0)?, 4.0);
 /// assert!((percentile(&x, 95.0)? - 3.85).abs() < 1e-12);
 /// assert!(percentile(&x, 101.0).is_err());
-/// # Ok::<(), framereg_core::stats::StatsError>(())
+/// # Ok::<(), framereg_bench::stats::StatsError>(())
 /// ```
 pub fn percentile(data: &[f64], q_percent: f64) -> Result<f64, StatsError> {
     if !(0.0..=100.0).contains(&q_percent) {
@@ -157,45 +157,15 @@ pub fn percentile(data: &[f64], q_percent: f64) -> Result<f64, StatsError> {
 /// # Example
 ///
 /// ```
-/// use framereg_core::stats::median;
+/// use framereg_bench::stats::median;
 ///
 /// assert_eq!(median(&[3.0, 1.0, 2.0])?, 2.0);
 /// assert_eq!(median(&[4.0, 1.0, 3.0, 2.0])?, 2.5);
-/// # Ok::<(), framereg_core::stats::StatsError>(())
+/// # Ok::<(), framereg_bench::stats::StatsError>(())
 /// ```
 pub fn median(data: &[f64]) -> Result<f64, StatsError> {
     check_sample(data, "data")?;
     Ok(median_sorted(&sorted_copy(data)))
-}
-
-/// The upper median of `values` — the element at index `len / 2` in sorted
-/// order, the upper of the two middle ones for an even count — by selection in
-/// O(n), reordering `values`; `None` when empty. Unlike [`median`] it does not
-/// average the middle two, so it is always one of the values (what a robust
-/// reference point or a "typical distance" wants), and it neither copies nor
-/// checks: NaN sorts by [`f64::total_cmp`]. One, two or three values (a pair's
-/// own distances in the rigid-consistency check) skip the selection's setup.
-///
-/// # Example
-///
-/// ```
-/// use framereg_core::stats::upper_median_in_place;
-///
-/// assert_eq!(upper_median_in_place(&mut [3.0, 1.0, 2.0]), Some(2.0));
-/// assert_eq!(upper_median_in_place(&mut [4.0, 1.0, 3.0, 2.0]), Some(3.0));
-/// assert_eq!(upper_median_in_place(&mut []), None);
-/// ```
-pub fn upper_median_in_place(values: &mut [f64]) -> Option<f64> {
-    match *values {
-        [] => None,
-        [only] => Some(only),
-        [a, b] => Some(a.max(b)),
-        [a, b, c] => Some(a.min(b).max(a.max(b).min(c))),
-        _ => {
-            let middle = values.len() / 2;
-            Some(*values.select_nth_unstable_by(middle, f64::total_cmp).1)
-        }
-    }
 }
 
 /// Median of sorted, non-empty data, as `np.median`: `(a + b) / 2` for the

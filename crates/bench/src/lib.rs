@@ -1,0 +1,40 @@
+//! # framereg-bench
+//!
+//! Everything that compares registration methods (DESIGN.md §1): given two or
+//! more methods, how do their errors differ, on which data, and how much faster
+//! is one than the other? `framereg-core` holds the vocabulary and
+//! `framereg-estimators` the methods; this crate holds the yardsticks, so that
+//! the benches, the tests and the examples measure with the same ones.
+//!
+//! | module | what | used by |
+//! |---|---|---|
+//! | [`stats`] | summaries (both standard deviations), percentiles, Pearson and Spearman correlation, the two-sample Kolmogorov–Smirnov test and its exact and asymptotic null distributions, each agreeing with the SciPy / NumPy function its docs name | `framereg ks`, the facade's `framereg::stats` |
+//!
+//! ## Comparing two methods
+//!
+//! Two methods' translation errors at the same sites: are they from the same
+//! distribution? The KS test answers with SciPy's statistic and p-value.
+//!
+//! ```
+//! use framereg_bench::stats::{Alternative, KsMode, Summary, ks_2samp};
+//!
+//! let three_point = [8.1, 9.7, 4.2, 12.5, 7.7, 15.0, 6.3, 9.9];
+//! let least_squares = [2.9, 3.1, 2.2, 4.0, 2.6, 3.3, 1.9, 2.8];
+//! let summary = Summary::of(&least_squares)?;
+//! assert!(summary.max < Summary::of(&three_point)?.median);
+//! let ks = ks_2samp(&three_point, &least_squares, Alternative::TwoSided, KsMode::Auto)?;
+//! assert!(ks.pvalue < 0.05);
+//! # Ok::<(), framereg_bench::stats::StatsError>(())
+//! ```
+//!
+//! ## Errors
+//! A statistic that cannot be computed (an empty or non-finite sample, a
+//! constant one for a correlation) is a typed [`stats::StatsError`] naming the
+//! sample and the index, never a NaN.
+//!
+//! ## Crate features
+//! - `scenario` (default): the seeded scenario generators. It pulls in `rand`
+//!   and `framereg-core`'s `testkit`; turn it off (`default-features = false`)
+//!   for the statistics alone, as the `framereg` facade does.
+
+pub mod stats;
