@@ -35,6 +35,9 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+// `count` noisy pairs: points in a 1 m cube (millimetres) 2 m from the origin,
+// moved by a random rigid transform, with ±0.1 mm of noise on the targets.
+use framereg_bench::scenario::noisy_cube as noisy_pairs;
 use framereg_core::{
     Estimator, Isometry3, Matrix3, PairMoments, Point3, PointPair, Problem, Rotation3,
     Translation3, UnitQuaternion, Vector3,
@@ -45,28 +48,9 @@ use framereg_estimators::parallel::{PARALLEL_CROSSOVER, Parallelism, accumulate_
 use framereg_estimators::registry::create;
 use framereg_estimators::rotation::best_rotation;
 use framereg_estimators::three_point::three_point_transform;
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
-
-/// `count` noisy pairs: points in a 1 m cube (millimetres) 2 m from the origin,
-/// moved by a random rigid transform, with ±0.1 mm of noise on the targets.
-fn noisy_pairs(rng: &mut ChaCha8Rng, count: usize) -> Vec<PointPair> {
-    let axis = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0));
-    let target_from_source = Isometry3::from_parts(
-        Translation3::from(Vector3::from_fn(|_, _| rng.random_range(-2000.0..2000.0))),
-        UnitQuaternion::from_scaled_axis(axis),
-    );
-    let center = Vector3::new(2000.0, -500.0, 300.0);
-    (0..count)
-        .map(|_| {
-            let source =
-                Point3::from(center + Vector3::from_fn(|_, _| rng.random_range(-500.0..500.0)));
-            let noise = Vector3::from_fn(|_, _| rng.random_range(-0.1..0.1));
-            PointPair::new(source, target_from_source * source + noise)
-        })
-        .collect()
-}
 
 /// The textbook implementation with nalgebra: centroids, then the centred
 /// cross-covariance in a second loop, then `Matrix3::svd` and the determinant fix

@@ -19,7 +19,13 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use framereg_core::{Estimator, Isometry3, Mapping, Point3, PointPair, Problem, Vector3};
+// The work cell: a robot error growing with reach (the same shape as the fusion
+// crate's tests), its base in the world, points of its volume, and noisy pairs.
+use framereg_bench::scenario::{
+    scattered_twists, workcell_pairs as pairs, workcell_points as volume_points,
+    workcell_world_from_robot as world_from_robot,
+};
+use framereg_core::{Estimator, Mapping, Point3, Problem, Vector3};
 use framereg_estimators::Kabsch;
 use framereg_fusion::average::{self, Averager, Sample, Workspace, WorkspaceMean};
 use framereg_fusion::field::{
@@ -27,69 +33,17 @@ use framereg_fusion::field::{
 };
 use framereg_fusion::local::{Bandwidth, LocalConfig, LocalRegistrations, QueryMode, ZoneCount};
 use framereg_fusion::se3::{Matrix6, Vector6, se3_exp};
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-
-/// A robot error growing with reach (the same shape as the fusion crate's tests).
-fn actual(p: &Point3) -> Point3 {
-    let r = p.coords.norm() / 1000.0;
-    let along = Vector3::z().cross(&p.coords) * (0.006 * r);
-    let sag = Vector3::new(0.0, 0.0, -6e-6 * (p.x * p.x + p.y * p.y));
-    p + along + sag + p.coords * (0.004 * r)
-}
-
-fn world_from_robot() -> Isometry3 {
-    Isometry3::new(
-        Vector3::new(600.0, -450.0, 20.0),
-        Vector3::z() * 45f64.to_radians(),
-    )
-}
-
-fn volume_points(rng: &mut ChaCha8Rng, n: usize) -> Vec<Point3> {
-    (0..n)
-        .map(|_| {
-            Point3::new(
-                700.0 + rng.random_range(-600.0..600.0),
-                rng.random_range(-600.0..600.0),
-                400.0 + rng.random_range(-600.0..600.0),
-            )
-        })
-        .collect()
-}
-
-fn pairs(seed: u64, n: usize) -> Vec<PointPair> {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let truth = world_from_robot();
-    volume_points(&mut rng, n)
-        .into_iter()
-        .map(|p| {
-            let noise = Vector3::new(
-                rng.random_range(-0.1..0.1),
-                rng.random_range(-0.1..0.1),
-                rng.random_range(-0.1..0.1),
-            );
-            PointPair::new(p, truth * actual(&p) + noise)
-        })
-        .collect()
-}
 
 /// `k` registrations scattered by about 0.5° and 2 mm around one transform, each
 /// with a covariance.
 fn registrations(k: usize) -> Vec<Sample> {
-    let mut rng = ChaCha8Rng::seed_from_u64(k as u64);
     let base = world_from_robot();
     let covariance = Matrix6::from_diagonal(&Vector6::new(1e-5, 1e-5, 1e-5, 1.0, 1.0, 1.0));
-    (0..k)
-        .map(|_| {
-            let xi = Vector6::from_fn(|i, _| {
-                if i < 3 {
-                    rng.random_range(-0.01..0.01)
-                } else {
-                    rng.random_range(-2.0..2.0)
-                }
-            });
-            Sample::new(se3_exp(&xi) * base).with_covariance(covariance)
-        })
+    scattered_twists(k, 0.01, 2.0, k as u64)
+        .iter()
+        .map(|xi| Sample::new(se3_exp(xi) * base).with_covariance(covariance))
         .collect()
 }
 

@@ -28,11 +28,12 @@
 //! `cargo bench --bench robust -- ransac/`.
 
 use std::hint::black_box;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use criterion::Criterion;
-use framereg_core::testkit::random_isometry;
-use framereg_core::{Estimator, Isometry3, Point3, PointPair, Problem, Vector3};
+use framereg_bench::ratio_timer::RatioTimer;
+use framereg_bench::scenario::Contaminated;
+use framereg_core::{Estimator, PointPair, Problem};
 use framereg_estimators::Kabsch;
 use framereg_estimators::kabsch::{RigidFit, kabsch_into};
 use framereg_estimators::parallel::Parallelism;
@@ -40,39 +41,12 @@ use framereg_estimators::robust::scoring::msac_score;
 use framereg_estimators::robust::{
     Gnc, GncParams, Irls, IrlsParams, Kernel, L1, Minimax, Ransac, RansacParams, Surrogate,
 };
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
 
-/// `count` pairs in a 1 000 mm cube, 0.1 mm Gaussian noise on the target, a
-/// fraction `outliers` of them replaced by the image of a uniform point of the cube.
+/// `count` pairs in a 1 000 mm cube, 0.1 mm Gaussian noise on the target, the
+/// first fraction `outliers` of them replaced by the image of a uniform point of
+/// the cube ([`Contaminated::leading`]).
 fn contaminated(count: usize, outliers: f64, seed: u64) -> Vec<PointPair> {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let truth: Isometry3 = random_isometry(&mut rng, 2000.0);
-    let uniform = |rng: &mut ChaCha8Rng| {
-        Point3::new(
-            rng.random_range(0.0..1000.0),
-            rng.random_range(0.0..1000.0),
-            rng.random_range(0.0..1000.0),
-        )
-    };
-    let normal = |rng: &mut ChaCha8Rng| {
-        let u: f64 = rng.random_range(f64::EPSILON..1.0);
-        let v: f64 = rng.random_range(0.0..1.0);
-        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
-    };
-    (0..count)
-        .map(|i| {
-            let source = uniform(&mut rng);
-            let target = if (i as f64) < outliers * count as f64 {
-                truth * uniform(&mut rng)
-            } else {
-                let noise =
-                    Vector3::new(normal(&mut rng), normal(&mut rng), normal(&mut rng)) * 0.1;
-                truth * source + noise
-            };
-            PointPair::new(source, target)
-        })
-        .collect()
+    Contaminated::leading(count, outliers, seed).pairs
 }
 
 fn ransac_groups(c: &mut Criterion) {
@@ -200,28 +174,11 @@ fn minimax_groups(c: &mut Criterion) {
     group.finish();
 }
 
-/// The fastest time per call of `a` and of `b` over `runs` rounds, each round
-/// timing a batch of `a` calls then a batch of `b` calls: interleaved, so that
-/// whatever else the machine is doing slows both alike, and the minimum, which
-/// interference can only raise.
-fn paired(
-    runs: usize,
-    (batch_a, mut a): (usize, impl FnMut()),
-    (batch_b, mut b): (usize, impl FnMut()),
-) -> (f64, f64) {
-    let time = |batch: usize, f: &mut dyn FnMut()| {
-        let start = Instant::now();
-        for _ in 0..batch {
-            f();
-        }
-        start.elapsed().as_secs_f64() * 1e6 / batch as f64
-    };
-    let (mut best_a, mut best_b) = (f64::INFINITY, f64::INFINITY);
-    for _ in 0..runs {
-        best_a = best_a.min(time(batch_a, &mut a));
-        best_b = best_b.min(time(batch_b, &mut b));
-    }
-    (best_a, best_b)
+/// The fastest time per call (µs) of `a` and of `b` over `runs` interleaved
+/// rounds ([`RatioTimer`]).
+fn paired(runs: usize, a: (usize, impl FnMut()), b: (usize, impl FnMut())) -> (f64, f64) {
+    let timing = RatioTimer::new(runs).compare(a, b);
+    (timing.a_micros, timing.b_micros)
 }
 
 /// The ratios, each against its baseline timed in the same loop.

@@ -20,66 +20,26 @@
 //!
 //! Run: `cargo run --release --example robust_outliers` (about ten seconds).
 
-use framereg_core::testkit::random_isometry;
+use framereg_bench::scenario::{CUBE_SIDE, Contaminated};
 use framereg_core::{
-    Estimator, Isometry3, Point3, PointPair, Problem, Registration, RegistrationError, Vector3,
+    Estimator, Isometry3, Point3, PointPair, Problem, Registration, RegistrationError,
 };
 use framereg_estimators::Kabsch;
 use framereg_estimators::robust::{
     Gnc, GncParams, Irls, IrlsParams, Kernel, L1, Minimax, Ransac, Surrogate,
 };
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
 
 const PAIRS: usize = 1000;
-const CUBE: f64 = 1000.0;
-const NOISE: f64 = 0.1;
+const CUBE: f64 = CUBE_SIDE;
 const RATIOS: [f64; 7] = [0.1, 0.3, 0.5, 0.7, 0.8, 0.9, 0.95];
 const SEEDS: u64 = 3;
 
-/// A seeded set: the pairs and which of them are inliers.
+/// A seeded set: the pairs and which of them are inliers
+/// ([`Contaminated::shuffled`]: outliers at seeded random indices, each at least
+/// 10 mm from where it belongs).
 fn contaminated(ratio: f64, seed: u64) -> (Vec<PointPair>, Vec<bool>) {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let truth: Isometry3 = random_isometry(&mut rng, 2000.0);
-    let uniform = |rng: &mut ChaCha8Rng| {
-        Point3::new(
-            rng.random_range(0.0..CUBE),
-            rng.random_range(0.0..CUBE),
-            rng.random_range(0.0..CUBE),
-        )
-    };
-    let normal = |rng: &mut ChaCha8Rng| {
-        let u: f64 = rng.random_range(f64::EPSILON..1.0);
-        let v: f64 = rng.random_range(0.0..1.0);
-        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
-    };
-    let outliers = (ratio * PAIRS as f64).round() as usize;
-    let mut order: Vec<usize> = (0..PAIRS).collect();
-    for i in (1..PAIRS).rev() {
-        order.swap(i, rng.random_range(0..=i));
-    }
-    let mut inliers = vec![true; PAIRS];
-    for &i in &order[..outliers] {
-        inliers[i] = false;
-    }
-    let pairs = (0..PAIRS)
-        .map(|i| {
-            let source = uniform(&mut rng);
-            let target = if inliers[i] {
-                truth * source
-                    + Vector3::new(normal(&mut rng), normal(&mut rng), normal(&mut rng)) * NOISE
-            } else {
-                loop {
-                    let elsewhere = uniform(&mut rng);
-                    if (elsewhere - source).norm() >= 10.0 {
-                        break truth * elsewhere;
-                    }
-                }
-            };
-            PointPair::new(source, target)
-        })
-        .collect();
-    (pairs, inliers)
+    let set = Contaminated::shuffled(PAIRS, ratio, seed);
+    (set.pairs, set.inliers)
 }
 
 /// Rotation (rad) and translation at the cube's centre (mm) between two fits.

@@ -8,6 +8,7 @@
 //!
 //! | module | what | used by |
 //! |---|---|---|
+//! | [`ratio_timer`] | [`RatioTimer`](ratio_timer::RatioTimer): two pieces of code timed in interleaved rounds, so that a ratio comes from one run on one machine | `benches/robust.rs` |
 //! | [`scenario`] | seeded synthetic problems: a noisy cube, a cube with a fraction of gross outliers (shuffled or leading), a work cell whose robot errs with reach, registrations scattered about one transform | `benches/`, the robust-estimator tests, `examples/robust_outliers.rs` |
 //! | [`stats`] | summaries (both standard deviations), percentiles, Pearson and Spearman correlation, the two-sample Kolmogorov–Smirnov test and its exact and asymptotic null distributions, each agreeing with the SciPy / NumPy function its docs name | `framereg ks`, the facade's `framereg::stats` |
 //!
@@ -38,6 +39,7 @@
 //!   and `framereg-core`'s `testkit`; turn it off (`default-features = false`)
 //!   for the statistics alone, as the `framereg` facade does.
 
+pub mod ratio_timer;
 #[cfg(feature = "scenario")]
 pub mod scenario;
 pub mod stats;
