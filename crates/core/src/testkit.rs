@@ -1,6 +1,6 @@
 //! The conformance suite every estimator in framereg runs (feature `testkit`).
 //!
-//! [`conformance`] checks the contract of [`Estimator`](crate::Estimator) on seeded
+//! [`conformance`] checks the contract of [`Estimator`] on seeded
 //! synthetic data and panics with a message naming the estimator and the property
 //! that failed, so it is meant for tests:
 //!
