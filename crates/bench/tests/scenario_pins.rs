@@ -6,6 +6,8 @@
 //! seeds and sizes). A change to a generator's draws changes every number
 //! measured on its data; this test makes such a change visible.
 
+#![cfg(feature = "scenario")]
+
 use framereg_bench::scenario::{
     Contaminated, noisy_cube, reach_dependent_error, scattered_twists, workcell_pairs,
     workcell_points, workcell_world_from_robot,
