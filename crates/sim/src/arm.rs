@@ -229,10 +229,7 @@ impl SerialArm {
                 (Point3::from(mid), self.joints[j].mass)
             })
             .collect();
-        masses.push((
-            Point3::from(frames[n + 1].translation.vector),
-            payload_kg,
-        ));
+        masses.push((Point3::from(frames[n + 1].translation.vector), payload_kg));
         let weight = |m: f64| Vector3::new(0.0, 0.0, -m * GRAVITY);
         (0..n)
             .map(|i| {

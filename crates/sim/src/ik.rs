@@ -77,7 +77,11 @@ pub fn pose_error(target: &Isometry3, current: &Isometry3) -> (Vector3, Vector3)
 /// Wraps an angle into `(−π, π]`.
 pub fn wrap_angle(angle: f64) -> f64 {
     let wrapped = angle - TAU * ((angle + PI) / TAU).floor();
-    if wrapped <= -PI { wrapped + TAU } else { wrapped }
+    if wrapped <= -PI {
+        wrapped + TAU
+    } else {
+        wrapped
+    }
 }
 
 impl IkSolver {
@@ -135,7 +139,8 @@ impl IkSolver {
                 damping *= 10.0;
                 continue;
             };
-            let step: DVector<f64> = jacobian.transpose() * DVector::from_column_slice(y.as_slice());
+            let step: DVector<f64> =
+                jacobian.transpose() * DVector::from_column_slice(y.as_slice());
             let mut trial = q.clone();
             for (c, &joint) in free.iter().enumerate() {
                 trial[joint] += step[c];

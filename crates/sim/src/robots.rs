@@ -94,7 +94,14 @@ pub fn home(arm: &SerialArm) -> Vec<f64> {
     match arm.dof() {
         // UR: shoulder lifted, elbow bent, wrist down; the tool in front (+x)
         // needs the base turned by 180° (the UR zero pose points along −x).
-        6 => vec![deg(180.0), deg(-110.0), deg(110.0), deg(-90.0), deg(-90.0), 0.0],
+        6 => vec![
+            deg(180.0),
+            deg(-110.0),
+            deg(110.0),
+            deg(-90.0),
+            deg(-90.0),
+            0.0,
+        ],
         // iiwa: shoulder forward, elbow bent back, wrist pitched so the tool
         // points down.
         7 => vec![0.0, deg(45.0), 0.0, deg(90.0), 0.0, deg(45.0), 0.0],
@@ -118,7 +125,10 @@ mod tests {
     fn masses_are_positive() {
         for arm in [ur10e(), iiwa14()] {
             assert!(arm.joints.iter().all(|j| j.mass > 0.0));
-            assert_eq!(arm.flange_from_tool.translation.vector, Vector3::new(0.0, 0.0, 100.0));
+            assert_eq!(
+                arm.flange_from_tool.translation.vector,
+                Vector3::new(0.0, 0.0, 100.0)
+            );
         }
     }
 }

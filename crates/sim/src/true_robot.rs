@@ -285,7 +285,11 @@ impl TrueRobot {
 
     fn deflected_pose(&self, physical: &[f64]) -> Isometry3 {
         let deflection = self.compliance_deflection(physical);
-        let loaded: Vec<f64> = physical.iter().zip(&deflection).map(|(q, d)| q + d).collect();
+        let loaded: Vec<f64> = physical
+            .iter()
+            .zip(&deflection)
+            .map(|(q, d)| q + d)
+            .collect();
         self.actual.forward_unchecked(&loaded)
     }
 
