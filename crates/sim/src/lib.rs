@@ -52,10 +52,14 @@
 
 pub mod acquisition;
 pub mod arm;
+pub mod cell;
 pub mod error;
+pub mod evaluate;
 pub mod ik;
+pub mod paper;
 pub mod robots;
 pub mod sampling;
+pub mod scenario;
 pub mod true_robot;
 
 pub use error::SimError;

@@ -109,6 +109,41 @@ pub fn home(arm: &SerialArm) -> Vec<f64> {
     }
 }
 
+/// [`home`] turned about the base axis (joint 1) to face the point `(x, y)`
+/// of the base frame: a seed for the inverse kinematics of a pose there, so
+/// that the solution keeps the home's elbow-up, wrist-down configuration.
+///
+/// When joint 1 cannot turn that far (the iiwa's ±170° leaves a 20° gap
+/// behind the base), the seed is the mirrored configuration instead: joint 1
+/// turned by 180° less, and the pitch joints 2, 4 and 6 negated, which leans
+/// the arm backwards over the base toward the same point.
+///
+/// ```
+/// use framereg_sim::robots::{iiwa14, seed_towards};
+/// let seed = seed_towards(&iiwa14(), 0.0, 500.0);
+/// assert!((seed[0] - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+/// let behind = seed_towards(&iiwa14(), -500.0, 0.0);
+/// assert!(behind[0].abs() < 1e-12 && behind[1] < 0.0);
+/// ```
+pub fn seed_towards(arm: &SerialArm, x: f64, y: f64) -> Vec<f64> {
+    let mut seed = home(arm);
+    let Some(&base) = seed.first() else {
+        return seed;
+    };
+    let facing = crate::ik::wrap_angle(base + y.atan2(x));
+    // A margin of 5° inside the limit leaves the solver room to move.
+    let margin = 5f64.to_radians();
+    if facing.abs() <= arm.joints[0].limit - margin || arm.dof() != 7 {
+        seed[0] = facing;
+    } else {
+        seed[0] = crate::ik::wrap_angle(facing - std::f64::consts::PI);
+        for pitch in [1, 3, 5] {
+            seed[pitch] = -seed[pitch];
+        }
+    }
+    seed
+}
+
 /// The joints the inverse kinematics holds fixed at their [`home`] value:
 /// none for a 6-DoF arm, joint 3 (index 2) for the 7-DoF iiwa, which fixes its
 /// redundancy so that every pose has a reproducible joint vector.
