@@ -2,12 +2,14 @@
 //! the mean and standard deviation of the translation and rotation errors
 //! over the 32 sites, with the paper's figures beside them.
 //!
-//! `cargo run --release -p framereg-sim --example paper_table [SEED]`
+//! `cargo run --release -p framereg-sim --example paper_table [SEED [GEOMETRY JOINT_ZERO COMPLIANCE]]`
+//! (the three optional scales multiply those error sources; 0 switches one off).
 
 use framereg_core::{Isometry3, Matrix3, Matrix4, Rotation3, Translation3, UnitQuaternion};
 use framereg_estimators::three_point_transform;
 use framereg_sim::evaluate::{CaseSummary, SiteError, command_sites, summarise};
 use framereg_sim::paper::{DEFAULT_SEED, PaperCell};
+use framereg_sim::true_robot::ErrorScales;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -44,17 +46,43 @@ fn correlation(errors: &[SiteError]) -> f64 {
         errors.iter().map(|e| e.distance_mm).sum::<f64>() / n,
         errors.iter().map(|e| e.translation_mm).sum::<f64>() / n,
     );
-    let sxy: f64 = errors.iter().map(|e| (e.distance_mm - mx) * (e.translation_mm - my)).sum();
+    let sxy: f64 = errors
+        .iter()
+        .map(|e| (e.distance_mm - mx) * (e.translation_mm - my))
+        .sum();
     let sxx: f64 = errors.iter().map(|e| (e.distance_mm - mx).powi(2)).sum();
     let syy: f64 = errors.iter().map(|e| (e.translation_mm - my).powi(2)).sum();
     sxy / (sxx * syy).sqrt()
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let seed = std::env::args().nth(1).map(|s| s.parse()).transpose()?.unwrap_or(DEFAULT_SEED);
-    let cell = PaperCell::build(seed)?;
+    let seed = std::env::args()
+        .nth(1)
+        .map(|s| s.parse())
+        .transpose()?
+        .unwrap_or(DEFAULT_SEED);
+    // Optional scales of the geometry, joint-zero and compliance sources, for
+    // studies of which source dominates.
+    let scale = |i: usize| -> Result<f64, Box<dyn std::error::Error>> {
+        Ok(std::env::args()
+            .nth(i)
+            .map(|s| s.parse())
+            .transpose()?
+            .unwrap_or(1.0))
+    };
+    let scales = ErrorScales {
+        geometry: scale(2)?,
+        joint_zero: scale(3)?,
+        compliance: scale(4)?,
+        ..ErrorScales::ALL
+    };
+    let cell = PaperCell::build_with(seed, scales)?;
     let scenario = cell.scenario()?;
-    let mut distances: Vec<f64> = cell.site_targets.iter().map(|t| t.translation.vector.norm()).collect();
+    let mut distances: Vec<f64> = cell
+        .site_targets
+        .iter()
+        .map(|t| t.translation.vector.norm())
+        .collect();
     distances.sort_by(f64::total_cmp);
     println!(
         "seed {seed}: sites {:.0}–{:.0} mm from the origin, median {:.0} mm",
@@ -62,7 +90,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         distances[distances.len() - 1],
         (distances[15] + distances[16]) / 2.0
     );
-    println!("| case | robot | translation mm (sim) | translation mm (paper) | rotation ° (sim) | rotation ° (paper) | corr(distance, error) |");
+    println!(
+        "| case | robot | translation mm (sim) | translation mm (paper) | rotation ° (sim) | rotation ° (paper) | corr(distance, error) |"
+    );
     println!("|---|---|---|---|---|---|---|");
     for (k, robot) in cell.robots.iter().enumerate() {
         let mut registrations = Vec::new();
@@ -80,15 +110,26 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 estimate
             };
             let mut rng = ChaCha8Rng::seed_from_u64(seed ^ (100 + k as u64));
-            let errors = command_sites(robot, &estimate, &cell.site_targets, &cell.mocap, &mut rng)?;
+            let errors =
+                command_sites(robot, &estimate, &cell.site_targets, &cell.mocap, &mut rng)?;
             rows.push((case.to_string(), summarise(&errors), correlation(&errors)));
         }
         for (case, s, r) in rows {
-            let paper = TABLE_I.iter().find(|t| t.0 == case && t.1 == robot.id).expect("row");
+            let paper = TABLE_I
+                .iter()
+                .find(|t| t.0 == case && t.1 == robot.id)
+                .expect("row");
             println!(
                 "| {case} | {} | {:.2} ± {:.2} | {:.2} ± {:.2} | {:.2} ± {:.2} | {:.2} ± {:.2} | {r:+.2} |",
-                robot.id, s.translation_mean_mm, s.translation_std_mm, paper.2, paper.3,
-                s.rotation_mean_deg, s.rotation_std_deg, paper.4, paper.5
+                robot.id,
+                s.translation_mean_mm,
+                s.translation_std_mm,
+                paper.2,
+                paper.3,
+                s.rotation_mean_deg,
+                s.rotation_std_deg,
+                paper.4,
+                paper.5
             );
         }
     }

@@ -69,7 +69,12 @@ impl SimulatedRobot {
     pub fn plan(&self, robot_from_tool: &Isometry3) -> Result<Vec<f64>, SimError> {
         let arm = &self.robot.nominal;
         let p = robot_from_tool.translation.vector;
-        IkSolver::new().solve(arm, robot_from_tool, &seed_towards(arm, p.x, p.y), &locked_joints(arm))
+        IkSolver::new().solve(
+            arm,
+            robot_from_tool,
+            &seed_towards(arm, p.x, p.y),
+            &locked_joints(arm),
+        )
     }
 
     /// Commands `robot_from_tool` (robot base frame); returns where the tool

@@ -47,7 +47,9 @@ fn error_between(index: usize, target: &Isometry3, measured: &Isometry3) -> Site
         index,
         distance_mm: target.translation.vector.norm(),
         translation_mm: (measured.translation.vector - target.translation.vector).norm(),
-        rotation_deg: (measured.rotation * target.rotation.inverse()).angle().to_degrees(),
+        rotation_deg: (measured.rotation * target.rotation.inverse())
+            .angle()
+            .to_degrees(),
     }
 }
 

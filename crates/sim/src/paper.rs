@@ -28,21 +28,26 @@
 //! |---|---|---|
 //! | link lengths/offsets σ | 0.5 mm | 0.2 mm |
 //! | twists σ | 0.05° | 0.02° |
-//! | joint zeros σ | 0.25° (joints 2 and 4: 0.5°) | 0.1° (joints 2 and 3: 0.2°) |
-//! | stiffness | 1.5e4 N·m/rad | 8e4 N·m/rad |
+//! | joint zeros σ | 0.7° every joint | 0.1° (joints 1–3), 0.3° (wrist joints 4–6) |
+//! | stiffness | 6e3 N·m/rad | 5e4 N·m/rad |
 //! | payload | 1 kg | 1 kg |
 //! | encoder | 20 bit | 20 bit |
 //! | repeatability | 0.15 mm | 0.05 mm |
 //!
 //! Why: an iiwa running its nominal model is ~10 mm off (MUKCa,
-//! arXiv:2503.12584), which the note's Monte Carlo reaches at σθ ≈ 0.6°; the
-//! weight on joints 2 and 4 (shoulder and elbow pitch) and the soft joints
-//! make the error grow with reach, as R1's does. A factory-calibrated UR is
-//! 1–2 mm off its nominal DH (ur-analytic-ik issue 14), plus ~1–2 mm of
-//! gravity sag. Acquisition: docking clearance 0.15 mm with a seating bias of
-//! up to 0.1 mm over 10 mm of engagement; CoP presses of 20 N with 10 N·mm and
-//! 0.05 N of sensor noise and a 0.1 mm plate tolerance; motion capture 0.5 mm
-//! and 0.5° (the paper).
+//! arXiv:2503.12584), which the workcell note's Monte Carlo reaches at
+//! σθ ≈ 0.6°; the paper's 1.5° orientation error asks for a little more
+//! (0.7°: seven joints' zero errors add up in the tool's orientation), and the
+//! soft joints (the iiwa has a torque sensor in each) make the error grow with
+//! reach through gravity sag. A factory-calibrated UR is 1–2 mm off its nominal
+//! DH (ur-analytic-ik issue 14), plus ~1 mm of sag; the paper's R2 shows 0.8°
+//! of orientation error at only ~3 mm, which is what zero errors on the wrist
+//! joints give (short levers: orientation without much position). The
+//! parameters were chosen on the mean over nine seeds, not on the committed
+//! seed. Acquisition: docking clearance 0.15 mm with a seating bias of up to
+//! 0.1 mm over 10 mm of engagement; CoP presses of 20 N with 4 N·mm and
+//! 0.05 N of noise on the averaged reading and a 0.1 mm plate tolerance;
+//! motion capture 0.5 mm and 0.5° (the paper).
 //!
 //! ## Randomness
 //! One [`ChaCha8Rng`] stream per purpose, all from the one seed, so a change
@@ -134,8 +139,8 @@ pub fn r1_budget() -> ErrorBudget {
     ErrorBudget {
         link_std_mm: 0.5,
         twist_std_deg: 0.05,
-        joint_zero_std_deg: vec![0.25, 0.5, 0.25, 0.5, 0.25, 0.25, 0.25],
-        stiffness_nm_per_rad: vec![1.5e4],
+        joint_zero_std_deg: vec![0.7],
+        stiffness_nm_per_rad: vec![6e3],
         payload_kg: 1.0,
         encoder_bits: 20,
         repeatability_mm: 0.15,
@@ -147,8 +152,8 @@ pub fn r2_budget() -> ErrorBudget {
     ErrorBudget {
         link_std_mm: 0.2,
         twist_std_deg: 0.02,
-        joint_zero_std_deg: vec![0.1, 0.2, 0.2, 0.1, 0.1, 0.1],
-        stiffness_nm_per_rad: vec![8e4],
+        joint_zero_std_deg: vec![0.1, 0.1, 0.1, 0.3, 0.3, 0.3],
+        stiffness_nm_per_rad: vec![5e4],
         payload_kg: 1.0,
         encoder_bits: 20,
         repeatability_mm: 0.05,
@@ -176,7 +181,7 @@ pub fn plate() -> CopPlate {
         thickness_std_mm: 0.1,
         press_force_n: 20.0,
         force_std_n: 0.05,
-        moment_std_nmm: 10.0,
+        moment_std_nmm: 4.0,
     }
 }
 
@@ -266,8 +271,11 @@ impl PaperCell {
             ] {
                 let mut pairs = Vec::new();
                 for (i, seat) in seats.iter().enumerate() {
-                    let docked =
-                        robot.dock(&robot.natural_tool_down_at(seat), &self.docking, &mut acquire)?;
+                    let docked = robot.dock(
+                        &robot.natural_tool_down_at(seat),
+                        &self.docking,
+                        &mut acquire,
+                    )?;
                     pairs.push(LabelledPair {
                         label: format!("seat_{}", i + 1),
                         source: Point3::from(docked.reported_in_robot.translation.vector),
@@ -312,9 +320,11 @@ impl PaperCell {
                 });
             }
             for (i, seat) in VERIFICATION_SEATS.iter().enumerate() {
-                let nominal =
-                    *Pose::from_xyz_rpy_deg([seat[0], seat[1], seat[2]], [seat[3], seat[4], seat[5]])
-                        .as_isometry();
+                let nominal = *Pose::from_xyz_rpy_deg(
+                    [seat[0], seat[1], seat[2]],
+                    [seat[3], seat[4], seat[5]],
+                )
+                .as_isometry();
                 let docked = robot.dock(&nominal, &self.docking, &mut acquire)?;
                 verification.push(VerificationRecord {
                     robot: robot.id.clone(),

@@ -113,10 +113,12 @@ pub fn home(arm: &SerialArm) -> Vec<f64> {
 /// of the base frame: a seed for the inverse kinematics of a pose there, so
 /// that the solution keeps the home's elbow-up, wrist-down configuration.
 ///
-/// When joint 1 cannot turn that far (the iiwa's ±170° leaves a 20° gap
-/// behind the base), the seed is the mirrored configuration instead: joint 1
-/// turned by 180° less, and the pitch joints 2, 4 and 6 negated, which leans
-/// the arm backwards over the base toward the same point.
+/// For the 7-DoF iiwa, whose joint 1 stops at ±170° (a 20° gap behind the
+/// base), a point behind the base (more than 90° from its +x axis) gets the
+/// mirrored configuration instead: joint 1 turned by 180° less, and the pitch
+/// joints 2, 4 and 6 negated, which leans the arm backwards over the base
+/// toward the same point. Every point behind the base is thus reached the
+/// same way, whatever its side.
 ///
 /// ```
 /// use framereg_sim::robots::{iiwa14, seed_towards};
@@ -131,9 +133,7 @@ pub fn seed_towards(arm: &SerialArm, x: f64, y: f64) -> Vec<f64> {
         return seed;
     };
     let facing = crate::ik::wrap_angle(base + y.atan2(x));
-    // A margin of 5° inside the limit leaves the solver room to move.
-    let margin = 5f64.to_radians();
-    if facing.abs() <= arm.joints[0].limit - margin || arm.dof() != 7 {
+    if facing.abs() <= FRAC_PI_2 || arm.dof() != 7 {
         seed[0] = facing;
     } else {
         seed[0] = crate::ik::wrap_angle(facing - std::f64::consts::PI);

@@ -127,7 +127,9 @@ impl RegistrationCase {
 impl Scenario {
     /// The case `case` of robot `robot`, if there is one.
     pub fn case(&self, robot: &str, case: &str) -> Option<&RegistrationCase> {
-        self.cases.iter().find(|c| c.robot == robot && c.case == case)
+        self.cases
+            .iter()
+            .find(|c| c.robot == robot && c.case == case)
     }
 
     /// The sites of robot `robot`, in index order.
