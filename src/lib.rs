@@ -61,6 +61,7 @@ pub use framereg_acquire as acquire;
 pub use framereg_core as core;
 pub use framereg_estimators as estimators;
 pub use framereg_fusion as fuse;
+pub use framereg_sim as sim;
 
 pub mod demo;
 

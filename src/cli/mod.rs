@@ -18,6 +18,7 @@ pub mod pairs;
 pub mod register;
 pub mod registration_file;
 pub mod report;
+pub mod simulate;
 pub mod userframe;
 
 use std::process::ExitCode;
@@ -110,6 +111,9 @@ pub enum Command {
     /// Local registrations, one per zone of the cell, as a model for convert --model.
     #[command(long_about = local::LONG_ABOUT)]
     Local(local::LocalArgs),
+    /// Write a simulated work-cell scenario (framereg-sim) as CSV and JSON files.
+    #[command(long_about = simulate::LONG_ABOUT)]
+    Simulate(simulate::SimulateArgs),
 }
 
 /// Runs the subcommand.
@@ -129,6 +133,7 @@ pub fn run(cli: &Cli) -> Result<(), CliError> {
         Command::Pairs(args) => pairs::run(args),
         Command::Average(args) => average::run(args),
         Command::Local(args) => local::run(args),
+        Command::Simulate(args) => simulate::run(args),
     }
 }
 
@@ -171,6 +176,7 @@ fn name(command: &Command) -> &'static str {
         Command::Pairs(_) => "pairs",
         Command::Average(_) => "average",
         Command::Local(_) => "local",
+        Command::Simulate(_) => "simulate",
     }
 }
 

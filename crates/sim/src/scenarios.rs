@@ -1,0 +1,59 @@
+//! The scenarios by name, for the command line and the data sets.
+
+use crate::error::SimError;
+use crate::paper;
+use crate::scenario::Scenario;
+
+/// A scenario's name, default seed and one-line summary.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ScenarioInfo {
+    /// The name (`"paper"`).
+    pub name: &'static str,
+    /// The seed of the committed data set.
+    pub default_seed: u64,
+    /// What it is.
+    pub summary: &'static str,
+}
+
+/// Every scenario.
+pub const SCENARIOS: [ScenarioInfo; 1] = [ScenarioInfo {
+    name: "paper",
+    default_seed: paper::DEFAULT_SEED,
+    summary: "the NIST two-arm cell: R1 (7-DoF) and R2 (6-DoF), Short Hand, Long Hand and CoP \
+              registrations, 32 sites by motion capture, the six verification seats",
+}];
+
+/// Generates the scenario `name` for `seed`.
+///
+/// ```
+/// let scenario = framereg_sim::scenarios::generate("paper", 3)?;
+/// assert_eq!(scenario.seed, 3);
+/// assert!(framereg_sim::scenarios::generate("nope", 3).is_err());
+/// # Ok::<(), framereg_sim::SimError>(())
+/// ```
+///
+/// # Errors
+/// [`SimError::UnknownScenario`] naming the known ones, or whatever the
+/// generator fails with.
+pub fn generate(name: &str, seed: u64) -> Result<Scenario, SimError> {
+    match name {
+        "paper" => paper::scenario(seed),
+        _ => Err(SimError::UnknownScenario {
+            name: name.to_string(),
+            known: SCENARIOS
+                .iter()
+                .map(|s| s.name)
+                .collect::<Vec<_>>()
+                .join(", "),
+        }),
+    }
+}
+
+/// The `paper` scenario at its committed seed, generated in process (the
+/// embedded data set behind `framereg demo`: no files needed).
+///
+/// # Errors
+/// Only a generator bug; the committed seed is tested.
+pub fn embedded_paper() -> Result<Scenario, SimError> {
+    paper::scenario(paper::DEFAULT_SEED)
+}
