@@ -133,5 +133,39 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             );
         }
     }
+    // Tables II–III: the self-reported error at each verification seat under
+    // the Long Hand registration: H · reported vs the seat's nominal pose.
+    println!();
+    println!("| seat | world dist, mm | r1 trans mm | r1 rot ° | r2 trans mm | r2 rot ° |");
+    println!("|---|---|---|---|---|---|");
+    let estimates: Vec<Isometry3> = cell
+        .robots
+        .iter()
+        .map(|robot| {
+            let pairs = scenario.case(&robot.id, "long_hand").expect("case").point_pairs();
+            three_point_transform(
+                [pairs[0].source, pairs[1].source, pairs[2].source],
+                [pairs[0].target, pairs[1].target, pairs[2].target],
+            )
+        })
+        .collect::<Result<_, _>>()?;
+    for index in 1..=6 {
+        let mut row = String::new();
+        let mut distance = 0.0;
+        for (robot, estimate) in cell.robots.iter().zip(&estimates) {
+            let seat = scenario
+                .verification
+                .iter()
+                .find(|v| v.robot == robot.id && v.index == index)
+                .expect("seat");
+            let predicted = estimate * seat.reported_in_robot;
+            let nominal = seat.nominal_in_world;
+            distance = nominal.translation.vector.norm();
+            let t = (predicted.translation.vector - nominal.translation.vector).norm();
+            let r = (predicted.rotation * nominal.rotation.inverse()).angle().to_degrees();
+            row.push_str(&format!(" {t:.2} | {r:.2} |"));
+        }
+        println!("| {index} | {distance:.2} |{row}");
+    }
     Ok(())
 }
