@@ -142,7 +142,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .robots
         .iter()
         .map(|robot| {
-            let pairs = scenario.case(&robot.id, "long_hand").expect("case").point_pairs();
+            let pairs = scenario
+                .case(&robot.id, "long_hand")
+                .expect("case")
+                .point_pairs();
             three_point_transform(
                 [pairs[0].source, pairs[1].source, pairs[2].source],
                 [pairs[0].target, pairs[1].target, pairs[2].target],
@@ -162,7 +165,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let nominal = seat.nominal_in_world;
             distance = nominal.translation.vector.norm();
             let t = (predicted.translation.vector - nominal.translation.vector).norm();
-            let r = (predicted.rotation * nominal.rotation.inverse()).angle().to_degrees();
+            let r = (predicted.rotation * nominal.rotation.inverse())
+                .angle()
+                .to_degrees();
             row.push_str(&format!(" {t:.2} | {r:.2} |"));
         }
         println!("| {index} | {distance:.2} |{row}");
