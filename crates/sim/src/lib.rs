@@ -26,7 +26,7 @@
 //! | [`true_robot`] | the robot as built: link and twist errors, joint zero offsets, gravity compliance, encoder resolution, repeatability; each switchable and scalable |
 //! | [`acquisition`] | one error model per way of getting points: seat docking, pendant transcription, controller pose stream, force-plate centre of pressure, motion capture, laser spiral search |
 //! | [`sampling`] | the seeded draws they share |
-//! | [`paper`], [`scenarios`] | the paper's cell and every scenario by name |
+//! | [`paper`], [`variants`], [`scenarios`] | the paper's cell, the scenarios built on it, and every scenario by name |
 //! | [`scenario`], [`files`] | a scenario as plain data, and as the CSV/JSON files of `datasets/` |
 //! | [`evaluate`] | the paper's metric: command each site through a registration and measure |
 //! | [`cell`] | a robot placed in the world: command, hand-guide, dock |
@@ -67,5 +67,6 @@ pub mod sampling;
 pub mod scenario;
 pub mod scenarios;
 pub mod true_robot;
+pub mod variants;
 
 pub use error::SimError;

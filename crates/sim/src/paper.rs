@@ -109,7 +109,8 @@ mod stream {
     pub const MEASURE: u64 = 20;
 }
 
-fn rng(seed: u64, stream: u64) -> ChaCha8Rng {
+/// The draw stream `stream` of `seed`.
+pub(crate) fn rng(seed: u64, stream: u64) -> ChaCha8Rng {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(stream);
     rng
@@ -400,25 +401,30 @@ fn draw_sites(robots: &[SimulatedRobot], rng: &mut ChaCha8Rng) -> Result<Vec<Iso
             continue;
         }
         let target = *Pose::from_xyz_rpy_deg(p, rpy).as_isometry();
-        // Reachable with a margin: a registration off by a few degrees still
-        // sends the tool within SITE_REACH_MARGIN_MM of the target.
-        let reachable = robots.iter().all(|r| {
-            let robot_from_world = r.world_from_robot.inverse();
-            std::iter::once(Vector3::zeros())
-                .chain((0..3).flat_map(|axis| {
-                    [-1.0, 1.0].map(|sign| Vector3::ith(axis, sign * SITE_REACH_MARGIN_MM))
-                }))
-                .all(|shift| {
-                    let moved = Isometry3::from_parts(
-                        (target.translation.vector + shift).into(),
-                        target.rotation,
-                    );
-                    r.plan(&(robot_from_world * moved)).is_ok()
-                })
-        });
+        let reachable = reachable_with_margin(robots, &target);
         if reachable {
             sites.push(target);
         }
     }
     Ok(sites)
+}
+
+/// Whether every robot's nominal model reaches `target` and every pose
+/// [`SITE_REACH_MARGIN_MM`] away from it along a world axis, so that an
+/// imperfect registration still sends the tool somewhere reachable.
+pub fn reachable_with_margin(robots: &[SimulatedRobot], target: &Isometry3) -> bool {
+    robots.iter().all(|r| {
+        let robot_from_world = r.world_from_robot.inverse();
+        std::iter::once(Vector3::zeros())
+            .chain((0..3).flat_map(|axis| {
+                [-1.0, 1.0].map(|sign| Vector3::ith(axis, sign * SITE_REACH_MARGIN_MM))
+            }))
+            .all(|shift| {
+                let moved = Isometry3::from_parts(
+                    (target.translation.vector + shift).into(),
+                    target.rotation,
+                );
+                r.plan(&(robot_from_world * moved)).is_ok()
+            })
+    })
 }

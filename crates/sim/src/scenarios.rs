@@ -3,6 +3,7 @@
 use crate::error::SimError;
 use crate::paper;
 use crate::scenario::Scenario;
+use crate::variants;
 
 /// A scenario's name, default seed and one-line summary.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -16,12 +17,30 @@ pub struct ScenarioInfo {
 }
 
 /// Every scenario.
-pub const SCENARIOS: [ScenarioInfo; 1] = [ScenarioInfo {
-    name: "paper",
-    default_seed: paper::DEFAULT_SEED,
-    summary: "the NIST two-arm cell: R1 (7-DoF) and R2 (6-DoF), Short Hand, Long Hand and CoP \
-              registrations, 32 sites by motion capture, the six verification seats",
-}];
+pub const SCENARIOS: [ScenarioInfo; 4] = [
+    ScenarioInfo {
+        name: "paper",
+        default_seed: paper::DEFAULT_SEED,
+        summary: "the NIST two-arm cell: R1 (7-DoF) and R2 (6-DoF), Short Hand, Long Hand and \
+                  CoP registrations, 32 sites by motion capture, the six verification seats",
+    },
+    ScenarioInfo {
+        name: "many-points",
+        default_seed: paper::DEFAULT_SEED,
+        summary: "the paper cell plus a grid of hand-guided seats over the work volume \
+                  (least squares, local registrations)",
+    },
+    ScenarioInfo {
+        name: "outliers",
+        default_seed: paper::DEFAULT_SEED,
+        summary: "many-points with one mis-docked seat and one pendant typo per robot",
+    },
+    ScenarioInfo {
+        name: "dense-grid",
+        default_seed: paper::DEFAULT_SEED,
+        summary: "the paper cell with a grid of sites 100 mm apart instead of 32 random ones",
+    },
+];
 
 /// Generates the scenario `name` for `seed`.
 ///
@@ -38,6 +57,9 @@ pub const SCENARIOS: [ScenarioInfo; 1] = [ScenarioInfo {
 pub fn generate(name: &str, seed: u64) -> Result<Scenario, SimError> {
     match name {
         "paper" => paper::scenario(seed),
+        "many-points" => variants::many_points(seed),
+        "outliers" => variants::outliers(seed),
+        "dense-grid" => variants::dense_grid(seed),
         _ => Err(SimError::UnknownScenario {
             name: name.to_string(),
             known: SCENARIOS
