@@ -369,7 +369,7 @@ pub fn scenario(seed: u64) -> Result<Scenario, SimError> {
 }
 
 /// How far every site may move and stay reachable by both arms, mm.
-const SITE_REACH_MARGIN_MM: f64 = 30.0;
+pub const SITE_REACH_MARGIN_MM: f64 = 30.0;
 
 /// Most candidate poses drawn for the sites.
 const MAX_SITE_DRAWS: usize = 20_000;
