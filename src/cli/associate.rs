@@ -302,6 +302,7 @@ fn matched_by(association: &Association) -> &'static str {
     match association.method {
         AssociationMethod::Timestamps { .. } => "timestamps",
         AssociationMethod::Index => "lines",
+        _ => "another rule",
     }
 }
 
@@ -339,6 +340,7 @@ fn warnings(association: &Association, streams: &Streams) -> Vec<String> {
     let max_diff = match association.method {
         AssociationMethod::Timestamps { max_diff, .. } => max_diff,
         AssociationMethod::Index => 0.0,
+        _ => 0.0,
     };
     for dropped in association.dropped.iter().take(DROPPED_WARNING_LIMIT) {
         let name = streams.name(dropped.stream);
@@ -361,6 +363,7 @@ fn warnings(association: &Association, streams: &Streams) -> Vec<String> {
                     seconds(max_diff)
                 )
             }
+            _ => format!("no {partner} sample paired with it"),
         };
         out.push(format!(
             "dropped {} sample {} ({place}, t = {} s): {why}",
@@ -405,6 +408,7 @@ fn readable(
             seconds(offset)
         ),
         AssociationMethod::Index => format!("matched {n} pair{plural} line by line\n"),
+        _ => format!("matched {n} pair{plural}\n"),
     };
     out.push_str(&format!(
         "  estimate  {}: {} samples{}\n  reference {}: {} samples{}\n",

@@ -463,6 +463,7 @@ fn readable(
             "world coordinates (--sensor-pose {})",
             args.sensor_pose.as_deref().unwrap_or_default()
         ),
+        other => format!("the {other:?} frame"),
     };
     let normal = args.plane.normal();
     let mut out = format!(

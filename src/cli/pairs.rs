@@ -327,6 +327,7 @@ fn readable(
     let by = match pairs.paired_by {
         PairedBy::Id => "by id",
         PairedBy::Order => "line by line",
+        _ => "by another rule",
     };
     let plural = if n == 1 { "" } else { "s" };
     let tcp = pairs.tcp_offset;

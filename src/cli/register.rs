@@ -285,6 +285,7 @@ fn explain(error: &RegistrationError, input: &PairsFile, method: &str, min: usiz
                     "collinear (sigma2/sigma1 = {ratio:.3e}): the rotation about their line is \
                      undetermined"
                 ),
+                other => format!("{other} (ratio {ratio:.3e}): they cannot determine a rotation"),
             };
             match triple {
                 // The whole set may be fine: name the triple and the way out.

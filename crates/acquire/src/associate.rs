@@ -139,6 +139,7 @@ pub struct Match {
 }
 
 /// Why a sample of the walked stream found no partner.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum DropReason {
@@ -168,6 +169,7 @@ pub struct DroppedSample {
 }
 
 /// How a result was matched.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum AssociationMethod {

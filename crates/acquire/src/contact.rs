@@ -275,6 +275,7 @@ impl Rejections {
 }
 
 /// The frame a point is expressed in.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PointFrame {

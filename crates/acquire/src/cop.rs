@@ -76,6 +76,7 @@ use crate::plane::ContactPlane;
 use crate::wrench::Wrench;
 
 /// Which equations locate the point.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum CopMethod {

@@ -53,6 +53,7 @@ pub struct RejectedReading {
 }
 
 /// Where a covariance of the mean came from.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum CovarianceSource {

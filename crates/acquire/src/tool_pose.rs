@@ -284,6 +284,7 @@ impl WorldPoints {
 }
 
 /// How poses and points were paired.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PairedBy {

@@ -51,6 +51,7 @@ pub const KITTI_COLUMNS: [&str; 12] = [
 ];
 
 /// A trajectory file format.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum TrajectoryFormat {

@@ -24,6 +24,7 @@ pub const SPREAD_MISMATCH_TOLERANCE: f64 = 0.05;
 
 /// Whether [`RigidConsistency::check`] looks for the likely mis-measured pair
 /// ([`DistanceDisagreement::likely_culprit`]).
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum CulpritSearch {

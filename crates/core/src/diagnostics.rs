@@ -30,6 +30,7 @@ pub const INCONSISTENCY_WARNING: f64 = 0.01;
 
 /// Whether the method fits a rigid motion or a similarity (rigid plus scale):
 /// decides how distances are compared and whether unequal spreads are suspicious.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ScaleModel {
@@ -40,6 +41,7 @@ pub enum ScaleModel {
 }
 
 /// Something suspicious about the input or the fit that does not stop it.
+#[non_exhaustive]
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case")]
 pub enum Warning {

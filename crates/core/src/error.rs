@@ -72,6 +72,7 @@ impl fmt::Display for Frame {
 }
 
 /// Which value of a pair was bad.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Field {
@@ -94,6 +95,7 @@ impl fmt::Display for Field {
 }
 
 /// How a point set fails to pin down a rotation.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Degeneracy {

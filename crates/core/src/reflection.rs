@@ -42,6 +42,7 @@ pub const PLANAR_REFLECTION_RATIO: f64 = 0.05;
 pub const EXACTLY_PLANAR_RATIO: f64 = 1e-12;
 
 /// The likely reason a fit wanted a reflection.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ReflectionCause {

@@ -108,6 +108,7 @@ pub const EXHAUSTIVE_TRIPLE_LIMIT: usize = 32;
 /// assert_eq!(TripleChoice::BestConditioned.to_string(), "best");
 /// # Ok::<(), framereg_core::RegistrationError>(())
 /// ```
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum TripleChoice {
     /// The first three pairs with a non-zero weight, in input order: the paper's

@@ -110,6 +110,7 @@ impl FromStr for Alternative {
 /// assert_eq!(KsMode::default().to_string(), "auto");
 /// # Ok::<(), framereg_core::stats::StatsError>(())
 /// ```
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum KsMode {

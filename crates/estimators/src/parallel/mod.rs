@@ -76,6 +76,7 @@ const MIN_TASK: usize = 16 * BLOCK;
 
 /// Whether an accumulation may use the rayon pool. The result is the same bits in
 /// every case; only the speed differs.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Parallelism {

@@ -50,6 +50,7 @@ use crate::parallel::{Parallelism, accumulate_moments_with};
 pub const NAME: &str = "gnc";
 
 /// The robust loss GNC anneals towards.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Surrogate {

@@ -65,6 +65,7 @@ pub const MEDIAN_RESIDUAL_PER_SIGMA: f64 = 1.538_172;
 /// assert!("-1".parse::<Scale>().is_err());
 /// # Ok::<(), framereg_core::RegistrationError>(())
 /// ```
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Scale {

@@ -47,6 +47,7 @@ pub const L1_FLOOR: f64 = 1e-9;
 /// assert_eq!("gm".parse::<Kernel>()?, Kernel::GemanMcClure);
 /// # Ok::<(), framereg_core::RegistrationError>(())
 /// ```
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Kernel {

@@ -93,6 +93,7 @@ pub const BATCH: u64 = 16;
 pub const PARALLEL_PAIRS: usize = crate::parallel::PARALLEL_CROSSOVER;
 
 /// The solver a hypothesis is computed with from its three pairs.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum MinimalSolver {

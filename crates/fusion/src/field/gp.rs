@@ -102,6 +102,7 @@ impl GpHyperparameters {
 }
 
 /// What the hyper-parameter search maximises.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Objective {
@@ -113,6 +114,7 @@ pub enum Objective {
 }
 
 /// Given or chosen hyper-parameters.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Hyperparameters {

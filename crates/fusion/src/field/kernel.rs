@@ -28,6 +28,7 @@
 use serde::{Deserialize, Serialize};
 
 /// A Gaussian-process covariance function (stationary, isotropic).
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum KernelKind {
@@ -76,6 +77,7 @@ impl KernelKind {
 }
 
 /// A polyharmonic radial basis function for the thin-plate spline.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Polyharmonic {

@@ -53,6 +53,7 @@ use crate::warning::Warning;
 const FLAT_AXIS: f64 = 1e-6;
 
 /// How much the spline smooths.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Smoothing {

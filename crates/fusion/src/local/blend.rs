@@ -42,6 +42,7 @@ const CUTOFF: f64 = 40.0;
 const INVERSE_ITERATIONS: usize = 50;
 
 /// How a set of local registrations answers a query.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum QueryMode {

@@ -13,6 +13,7 @@ use crate::error::FusionError;
 use crate::warning::Warning;
 
 /// How many zones to fit.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ZoneCount {
@@ -53,6 +54,7 @@ impl FromStr for ZoneCount {
 }
 
 /// How wide the blend is.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Bandwidth {

@@ -68,6 +68,7 @@ impl Seat {
 }
 
 /// How much of the seat's pose a seat anchor takes over.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum SeatAnchor {

@@ -61,6 +61,7 @@ impl Zone {
 }
 
 /// What to do with a zone that is too small or too degenerate to fit.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum SmallZones {
