@@ -337,12 +337,12 @@ pub fn compare(data: &DemoDataSet, timing: TimingBudget) -> Vec<DemoRow> {
     let mut rows = Vec::new();
     for case in data.cases() {
         for info in registry::methods() {
-            if info.min_pairs > case.pairs.len() {
+            if info.details.min_pairs > case.pairs.len() {
                 rows.push(DemoRow {
                     case: case.name.clone(),
                     method: info.name.to_string(),
                     n_pairs: case.pairs.len(),
-                    skipped: Some(format!("needs at least {} pairs", info.min_pairs)),
+                    skipped: Some(format!("needs at least {} pairs", info.details.min_pairs)),
                     score: None,
                     error: None,
                 });

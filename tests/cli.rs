@@ -1140,6 +1140,10 @@ fn methods_lists_every_estimator() {
     for name in ["kabsch", "umeyama", "horn", "three-point"] {
         assert!(text.contains(name), "{name} missing:\n{text}");
     }
+    assert!(
+        text.contains("threshold=VALUE [length, in the data's length unit]"),
+        "{text}"
+    );
     let output = framereg(&["methods", "--json"]);
     assert_success(&output);
     let value = json(&stdout(&output));
@@ -1159,7 +1163,7 @@ fn methods_lists_every_estimator() {
                 .is_some_and(|d| !d.is_empty())
         );
         for param in method["params"].as_array().unwrap() {
-            for field in ["name", "unit", "default", "description"] {
+            for field in ["name", "kind", "unit", "default", "description"] {
                 assert!(param.get(field).is_some(), "{field} missing in {param}");
             }
         }
@@ -1395,7 +1399,7 @@ fn demo_runs_every_method() {
                 .find(|m| m.name == method)
                 .unwrap();
             assert!(
-                info.min_pairs as u64 > row["n_pairs"].as_u64().unwrap(),
+                info.details.min_pairs as u64 > row["n_pairs"].as_u64().unwrap(),
                 "{row}"
             );
             continue;

@@ -10,7 +10,8 @@ use super::output::{print, to_json};
 pub const LONG_ABOUT: &str = "\
 List every estimator `framereg register --method NAME` accepts: its name, a \
 one-line description, the fewest pairs it needs, whether it estimates a scale, \
-and its parameters (name, unit, default, description) for `--param KEY=VALUE`.";
+and its parameters (name, kind, unit, default, description) for `--param \
+KEY=VALUE`; a parameter of a length kind is in the data's length unit.";
 
 const AFTER_HELP: &str = "\
 Examples:
@@ -19,7 +20,9 @@ Examples:
   framereg register pairs.csv --method three-point --param triple=best
 
 JSON: an array of {name, description, min_pairs, estimates_scale, params: [{name, \
-unit, default, description}]}; unit is null for a choice or a plain number.";
+kind, unit, default, description}]}; kind is length, length-vector, angle, number, \
+count, choice or indices; the two length kinds are in the data's length unit (unit \
+\"length\"); unit is null for a choice or a unit-free number.";
 
 /// Arguments of `framereg methods`.
 #[derive(Debug, Args)]
@@ -46,24 +49,27 @@ pub fn run(args: &MethodsArgs) -> Result<(), CliError> {
             "{:<width$}  {}\n",
             method.name, method.description
         ));
-        let scale = if method.estimates_scale {
+        let scale = if method.details.estimates_scale {
             "; estimates a scale"
         } else {
             ""
         };
         out.push_str(&format!(
             "{:<width$}  needs at least {} pairs{scale}\n",
-            "", method.min_pairs
+            "", method.details.min_pairs
         ));
         if method.params.is_empty() {
             out.push_str(&format!("{:<width$}  no parameters\n", ""));
         }
         for param in &method.params {
-            let unit = param
-                .unit
-                .as_deref()
-                .map(|u| format!(" [{u}]"))
-                .unwrap_or_default();
+            let unit = if param.is_length() {
+                format!(" [{}, in the data's length unit]", param.kind.name())
+            } else {
+                match param.unit.as_deref() {
+                    Some(unit) => format!(" [{}, {unit}]", param.kind.name()),
+                    None => format!(" [{}]", param.kind.name()),
+                }
+            };
             out.push_str(&format!(
                 "{:<width$}  --param {}=VALUE{unit} (default {}): {}\n",
                 "", param.name, param.default, param.description

@@ -62,6 +62,7 @@ pub mod geometry;
 pub mod mapping;
 pub mod math;
 pub mod matrix_to_quaternion;
+pub mod method_info;
 pub mod metrics;
 pub mod moments;
 pub mod pair;
@@ -85,6 +86,7 @@ pub use math::{
     Vector3,
 };
 pub use matrix_to_quaternion::quaternion_of_rotation;
+pub use method_info::{MethodInfo, ParamDeclaration, ParamKind, ParamSpec};
 pub use moments::PairMoments;
 pub use pair::PointPair;
 pub use problem::{DEFAULT_SEED, Problem};

@@ -19,6 +19,9 @@
 //! | `minimax` | [`Minimax`] | the smallest worst residual, by second-order-cone programs (clarabel) | 3 | no | a tolerance cell: every seat within ±x mm |
 //! | `l1` | [`L1`] | the smallest sum of distances, by second-order-cone programs | 3 | no | an independent check of `irls` with the L1 kernel |
 //!
+//! `minimax` and `l1` need the default-on `convex` feature (see
+//! [Crate features](#crate-features)).
+//!
 //! ## Picking a method
 //! - **Three points, or reproducing the paper:** `three-point`. It is exact on its
 //!   three pairs and averages nothing: an error at p1 shows undiminished at p1,
@@ -51,6 +54,19 @@
 //! [`registry::methods`] lists every method with its parameters and
 //! [`registry::create`] builds one by its stable kebab-case name, e.g.
 //! `create("three-point", &[("triple".into(), "best".into())])`.
+//!
+//! ## Crate features
+//! - `convex` (on by default): the cone-program methods [`Minimax`] and [`L1`]
+//!   (the modules `robust::minimax`, `robust::l1`, `robust::socp`, and the
+//!   registry's `minimax` and `l1`) and their solver, clarabel. A user who wants
+//!   Kabsch, the paper's method or the other robust methods and no solver turns
+//!   it off:
+//!
+//!   ```toml
+//!   framereg-estimators = { version = "0.1", default-features = false }
+//!   ```
+//!
+//!   Everything else, the registry included, is the same without it.
 //!
 //! ## Teach pendants
 //! [`userframe`] builds the user frame that FANUC, ABB, KUKA and UR pendants
@@ -106,7 +122,9 @@ pub mod userframe;
 pub use horn::Horn;
 pub use kabsch::Kabsch;
 pub use registry::{MethodInfo, ParamSpec, create, methods};
-pub use robust::{Gnc, Irls, L1, Minimax, Ransac};
+pub use robust::{Gnc, Irls, Ransac};
+#[cfg(feature = "convex")]
+pub use robust::{L1, Minimax};
 pub use three_point::{ThreePoint, TripleChoice, three_point_transform};
 pub use umeyama::Umeyama;
 pub use userframe::{reference_from_user_frame, user_frame_for_world, user_from_intermediate};

@@ -25,68 +25,56 @@ use serde::de::IntoDeserializer;
 use serde::de::value::{Error as ValueError, StrDeserializer};
 use serde::{Deserialize, Serialize};
 
-use framereg_core::{Estimator, RegistrationError};
+use framereg_core::{Estimator, ParamDeclaration, ParamKind, RegistrationError};
 
 use crate::robust::{
-    Gnc, GncParams, Irls, IrlsParams, Kernel, L1, MinimalSolver, Minimax, Ransac, RansacParams,
-    Scale, SocpParams, Surrogate,
+    Gnc, GncParams, Irls, IrlsParams, Kernel, MinimalSolver, Ransac, RansacParams, Scale, Surrogate,
 };
+#[cfg(feature = "convex")]
+use crate::robust::{L1, Minimax, SocpParams};
 use crate::{Horn, Kabsch, ThreePoint, TripleChoice, Umeyama};
 
-/// One parameter of a registered method.
-///
-/// ```
-/// use framereg_estimators::registry::methods;
-/// let three_point = methods().into_iter().find(|m| m.name == "three-point").unwrap();
-/// let triple = &three_point.params[0];
-/// assert_eq!((triple.name.as_str(), triple.default.as_str()), ("triple", "first"));
-/// assert_eq!(triple.unit, None);
-/// ```
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
-pub struct ParamSpec {
-    /// The parameter's name, kebab-case (e.g. `triple`, `threshold`).
-    pub name: String,
-    /// The unit of a numeric value (e.g. `"length"` for the caller's length unit),
-    /// `None` for a choice or a plain number.
-    pub unit: Option<String>,
-    /// The value used when the parameter is not given, as text.
-    pub default: String,
-    /// One line: what it does and which values it takes.
-    pub description: String,
-}
+// One parameter of a registered method: the registry skeleton's, shared with the
+// averaging registry of `framereg-fusion`.
+pub use framereg_core::ParamSpec;
 
-/// A registered method: what [`methods`] lists.
-///
-/// ```
-/// use framereg_estimators::registry::methods;
-/// let names: Vec<String> = methods().into_iter().map(|m| m.name).collect();
-/// assert_eq!(
-///     names,
-///     ["three-point", "kabsch", "umeyama", "horn", "ransac", "gnc", "irls", "minimax", "l1"]
-/// );
-/// ```
+/// What a listing says about an estimator beyond its name and parameters
+/// (flattened into [`MethodInfo`]'s JSON object).
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
-pub struct MethodInfo {
-    /// The stable kebab-case name [`create`] takes (and the estimator's
-    /// [`name`](Estimator::name)).
-    pub name: String,
-    /// One line: what the method fits and when to use it.
-    pub description: String,
-    /// The parameters [`create`] accepts, with their defaults.
-    pub params: Vec<ParamSpec>,
+pub struct EstimatorDetails {
     /// Whether the method estimates a scale (with its default parameters).
     pub estimates_scale: bool,
     /// The fewest pairs the method accepts (with its default parameters).
     pub min_pairs: usize,
 }
 
+/// A registered method: what [`methods`] lists. Its `name` is the stable
+/// kebab-case name [`create`] takes (and the estimator's
+/// [`name`](Estimator::name)); its `details` say whether it estimates a scale
+/// and how many pairs it needs.
+///
+/// ```
+/// use framereg_estimators::registry::methods;
+/// let names: Vec<String> = methods().into_iter().map(|m| m.name).collect();
+/// let mut expected = vec!["three-point", "kabsch", "umeyama", "horn", "ransac", "gnc", "irls"];
+/// if cfg!(feature = "convex") {
+///     expected.extend(["minimax", "l1"]);
+/// }
+/// assert_eq!(names, expected);
+/// ```
+pub type MethodInfo = framereg_core::MethodInfo<EstimatorDetails>;
+
 /// Every registered method, in a stable order (the paper's method first).
 ///
 /// ```
 /// use framereg_estimators::registry::methods;
 /// let umeyama = methods().into_iter().find(|m| m.name == "umeyama").unwrap();
-/// assert!(umeyama.estimates_scale);
-/// assert_eq!(umeyama.min_pairs, 3);
+/// assert!(umeyama.details.estimates_scale);
+/// assert_eq!(umeyama.details.min_pairs, 3);
+/// let ransac = methods().into_iter().find(|m| m.name == "ransac").unwrap();
+/// let lengths: Vec<&str> =
+///     ransac.params.iter().filter(|p| p.is_length()).map(|p| p.name.as_str()).collect();
+/// assert_eq!(lengths, ["threshold"]);
 /// ```
 pub fn methods() -> Vec<MethodInfo> {
     ENTRIES.iter().map(Entry::info).collect()
@@ -139,23 +127,15 @@ pub fn create(
 struct Entry {
     name: &'static str,
     description: &'static str,
-    params: &'static [Param],
+    params: &'static [ParamDeclaration],
     build: fn(&Params<'_>) -> Result<Box<dyn Estimator>, RegistrationError>,
-}
-
-/// A parameter as an [`Entry`] declares it (the static form of [`ParamSpec`]).
-struct Param {
-    name: &'static str,
-    unit: Option<&'static str>,
-    default: &'static str,
-    description: &'static str,
 }
 
 /// The speed-only option of the SVD methods
 /// ([`Parallelism`](crate::parallel::Parallelism)).
-const PARALLELISM: Param = Param {
+const PARALLELISM: ParamDeclaration = ParamDeclaration {
     name: "parallelism",
-    unit: None,
+    kind: ParamKind::Choice,
     default: "auto",
     description: "whether the pass over the pairs may use the thread pool: `auto` (parallel for many \
                   pairs), `sequential` or `parallel`; the result is the same bits",
@@ -166,9 +146,9 @@ const ENTRIES: &[Entry] = &[
         name: ThreePoint::NAME,
         description: "the paper's exact 3-point frame construction (NIST): minimal, fits three \
                       pairs exactly, the others only verify",
-        params: &[Param {
+        params: &[ParamDeclaration {
             name: "triple",
-            unit: None,
+            kind: ParamKind::Choice,
             default: "first",
             description: "which three pairs: `first` (the paper: p1, p2, p3 as numbered) or \
                           `best` (the best-conditioned triple)",
@@ -213,71 +193,71 @@ const ENTRIES: &[Entry] = &[
                       least-squares refit on the inliers (Fischler & Bolles 1981; Torr & Zisserman \
                       2000; Chum et al. 2003): for data with gross outliers and a known noise level",
         params: &[
-            Param {
+            ParamDeclaration {
                 name: "threshold",
-                unit: Some("length"),
+                kind: ParamKind::Length,
                 default: "1",
                 description: "inlier distance: a pair is an inlier when its residual is at most \
                               this (about 3-5 times the per-axis noise times sqrt 3)",
             },
-            Param {
+            ParamDeclaration {
                 name: "confidence",
-                unit: None,
+                kind: ParamKind::Number,
                 default: "0.999",
                 description: "probability that the samples tried include an all-inlier one, in \
                               (0, 1]; 1 draws max-iterations samples",
             },
-            Param {
+            ParamDeclaration {
                 name: "max-iterations",
-                unit: None,
+                kind: ParamKind::Count,
                 default: "10000",
                 description: "the most hypotheses drawn; running out before the confidence is \
                               reached is a not-converged error carrying the best fit",
             },
-            Param {
+            ParamDeclaration {
                 name: "seed",
-                unit: None,
+                kind: ParamKind::Count,
                 default: "problem",
                 description: "the sampler's seed: `problem` (the problem's seed, e.g. --seed) or \
                               an integer",
             },
-            Param {
+            ParamDeclaration {
                 name: "local-iterations",
-                unit: None,
+                kind: ParamKind::Count,
                 default: "10",
                 description: "local-optimisation refits per new best hypothesis (0 disables)",
             },
-            Param {
+            ParamDeclaration {
                 name: "min-inliers",
-                unit: None,
+                kind: ParamKind::Count,
                 default: "3",
                 description: "fewest inliers a consensus needs (at least 3), else a no-consensus \
                               error",
             },
-            Param {
+            ParamDeclaration {
                 name: "exhaustive-limit",
-                unit: None,
+                kind: ParamKind::Count,
                 default: "5000",
                 description: "try every triple instead of sampling when there are at most this \
                               many (5000: up to 32 pairs; 0 never)",
             },
-            Param {
+            ParamDeclaration {
                 name: "known-inliers",
-                unit: None,
+                kind: ParamKind::Indices,
                 default: "none",
                 description: "pairs always trusted (e.g. reference seats): 0-based indices in \
                               input order separated by `,` or `;`, or `none`",
             },
-            Param {
+            ParamDeclaration {
                 name: "minimal",
-                unit: None,
+                kind: ParamKind::Choice,
                 default: "kabsch",
                 description: "the hypothesis solver: `kabsch` on three pairs or `three-point` \
                               (the paper's frame)",
             },
-            Param {
+            ParamDeclaration {
                 name: "parallelism",
-                unit: None,
+                kind: ParamKind::Choice,
                 default: "auto",
                 description: "whether hypotheses may be evaluated on the thread pool: `auto`, \
                               `sequential` or `parallel`; the result is the same bits",
@@ -309,42 +289,42 @@ const ENTRIES: &[Entry] = &[
                       loss (Yang, Antonante, Tzoumas & Carlone 2020): deterministic outlier \
                       rejection with a known noise bound",
         params: &[
-            Param {
+            ParamDeclaration {
                 name: "noise-bound",
-                unit: Some("length"),
+                kind: ParamKind::Length,
                 default: "1",
                 description: "the largest residual of an inlier; a pair is an inlier when its final \
                               weight is at least 0.5",
             },
-            Param {
+            ParamDeclaration {
                 name: "surrogate",
-                unit: None,
+                kind: ParamKind::Choice,
                 default: "tls",
                 description: "the loss: `tls` (truncated least squares, binary weights) or `gm` \
                               (Geman-McClure)",
             },
-            Param {
+            ParamDeclaration {
                 name: "mu-factor",
-                unit: None,
+                kind: ParamKind::Number,
                 default: "1.4",
                 description: "the factor the control parameter mu changes by per step (> 1)",
             },
-            Param {
+            ParamDeclaration {
                 name: "max-iterations",
-                unit: None,
+                kind: ParamKind::Count,
                 default: "100",
                 description: "the most weighted least-squares steps",
             },
-            Param {
+            ParamDeclaration {
                 name: "cost-tolerance",
-                unit: None,
+                kind: ParamKind::Number,
                 default: "1e-6",
                 description: "stop when the weighted cost changes by less than this times \
                               noise-bound squared",
             },
-            Param {
+            ParamDeclaration {
                 name: "weight-tolerance",
-                unit: None,
+                kind: ParamKind::Number,
                 default: "1e-4",
                 description: "tls: stop when every weight is within this of 0 or 1",
             },
@@ -367,44 +347,44 @@ const ENTRIES: &[Entry] = &[
                       (Holland & Welsch 1977; Huber 1981), scale from the median residual: soft \
                       weights, no noise level needed",
         params: &[
-            Param {
+            ParamDeclaration {
                 name: "kernel",
-                unit: None,
+                kind: ParamKind::Choice,
                 default: "cauchy",
                 description: "the loss: `huber`, `cauchy`, `gm` (Geman-McClure), `tukey`, `welsch` \
                               or `l1`",
             },
-            Param {
+            ParamDeclaration {
                 name: "kernel-constant",
-                unit: None,
+                kind: ParamKind::Number,
                 default: "auto",
                 description: "the kernel's tuning constant in scales, or `auto` (1.345, 2.3849, \
                               2.5, 4.6851, 2.9846 in the order above)",
             },
-            Param {
+            ParamDeclaration {
                 name: "scale",
-                unit: Some("length"),
+                kind: ParamKind::Length,
                 default: "mad",
                 description: "the residual scale: `mad` (median residual / 1.5382, re-estimated \
                               every step) or a fixed length",
             },
-            Param {
+            ParamDeclaration {
                 name: "max-iterations",
-                unit: None,
+                kind: ParamKind::Count,
                 default: "100",
                 description: "the most reweighting steps; running out is a not-converged error \
                               carrying the last fit",
             },
-            Param {
+            ParamDeclaration {
                 name: "tolerance",
-                unit: None,
+                kind: ParamKind::Number,
                 default: "1e-10",
                 description: "converged when a step moves the fit less than this (radians plus \
                               centroid displacement over the RMS spread)",
             },
-            Param {
+            ParamDeclaration {
                 name: "inlier-bound",
-                unit: None,
+                kind: ParamKind::Number,
                 default: "3.368",
                 description: "a pair is reported as an inlier when its residual is at most this \
                               many scales",
@@ -426,6 +406,7 @@ const ENTRIES: &[Entry] = &[
             Ok(Box::new(Irls::new(irls_params)?))
         },
     },
+    #[cfg(feature = "convex")]
     Entry {
         name: crate::robust::minimax::NAME,
         description: "the rigid fit with the smallest worst residual, by second-order-cone \
@@ -433,6 +414,7 @@ const ENTRIES: &[Entry] = &[
         params: SOCP_PARAMS,
         build: |params| Ok(Box::new(Minimax::new(params.socp()?)?)),
     },
+    #[cfg(feature = "convex")]
     Entry {
         name: crate::robust::l1::NAME,
         description: "the rigid fit with the smallest sum of distances, by second-order-cone \
@@ -443,24 +425,25 @@ const ENTRIES: &[Entry] = &[
 ];
 
 /// The parameters of the cone-program methods (`minimax`, `l1`).
-const SOCP_PARAMS: &[Param] = &[
-    Param {
+#[cfg(feature = "convex")]
+const SOCP_PARAMS: &[ParamDeclaration] = &[
+    ParamDeclaration {
         name: "max-iterations",
-        unit: None,
+        kind: ParamKind::Count,
         default: "50",
         description: "the most cone programs solved; running out is a not-converged error \
                       carrying the best fit",
     },
-    Param {
+    ParamDeclaration {
         name: "tolerance",
-        unit: None,
+        kind: ParamKind::Number,
         default: "1e-9",
         description: "stop when the objective, or the linearised problem's prediction of it, \
                       falls by less than this fraction",
     },
-    Param {
+    ParamDeclaration {
         name: "trust-radius",
-        unit: Some("rad"),
+        kind: ParamKind::Angle,
         default: "0.1",
         description: "the initial trust radius on the rotation step",
     },
@@ -471,22 +454,15 @@ impl Entry {
         let defaults = Params::defaults(self);
         // The defaults are this file's constants; a test builds every entry with them.
         let estimator = (self.build)(&defaults).expect("registry defaults must build");
-        MethodInfo {
-            name: self.name.to_string(),
-            description: self.description.to_string(),
-            params: self
-                .params
-                .iter()
-                .map(|param| ParamSpec {
-                    name: param.name.to_string(),
-                    unit: param.unit.map(str::to_string),
-                    default: param.default.to_string(),
-                    description: param.description.to_string(),
-                })
-                .collect(),
-            estimates_scale: estimator.estimates_scale(),
-            min_pairs: estimator.min_pairs(),
-        }
+        MethodInfo::new(
+            self.name,
+            self.description,
+            self.params,
+            EstimatorDetails {
+                estimates_scale: estimator.estimates_scale(),
+                min_pairs: estimator.min_pairs(),
+            },
+        )
     }
 }
 
@@ -611,6 +587,7 @@ impl<'a> Params<'a> {
     }
 
     /// The parameters of a cone-program method.
+    #[cfg(feature = "convex")]
     fn socp(&self) -> Result<SocpParams, RegistrationError> {
         Ok(SocpParams {
             max_iterations: self.count("max-iterations")?,

@@ -16,20 +16,20 @@ fn params(list: &[(&str, &str)]) -> Vec<(String, String)> {
 #[test]
 fn lists_the_shipped_methods_in_a_stable_order() {
     let names: Vec<String> = methods().into_iter().map(|m| m.name).collect();
-    assert_eq!(
-        names,
-        [
-            "three-point",
-            "kabsch",
-            "umeyama",
-            "horn",
-            "ransac",
-            "gnc",
-            "irls",
-            "minimax",
-            "l1"
-        ]
-    );
+    let mut expected = vec![
+        "three-point",
+        "kabsch",
+        "umeyama",
+        "horn",
+        "ransac",
+        "gnc",
+        "irls",
+    ];
+    // The cone-program methods, behind the default-on `convex` feature.
+    if cfg!(feature = "convex") {
+        expected.extend(["minimax", "l1"]);
+    }
+    assert_eq!(names, expected);
 }
 
 #[test]
@@ -44,8 +44,8 @@ fn every_method_creates_round_trips_its_name_and_estimates() {
     for info in methods() {
         let estimator = create(&info.name, &[]).unwrap();
         assert_eq!(estimator.name(), info.name);
-        assert_eq!(estimator.min_pairs(), info.min_pairs);
-        assert_eq!(estimator.estimates_scale(), info.estimates_scale);
+        assert_eq!(estimator.min_pairs(), info.details.min_pairs);
+        assert_eq!(estimator.estimates_scale(), info.details.estimates_scale);
         let registration = estimator.estimate(&Problem::new(&pairs)).unwrap();
         assert_eq!(registration.method, info.name);
         assert!(registration.max_residual() < 1e-9, "{}", info.name);
@@ -131,10 +131,12 @@ fn unknown_method_lists_the_known_ones() {
         panic!("{error:?}")
     };
     assert_eq!(name, "icp");
-    assert_eq!(
-        known,
+    let expected = if cfg!(feature = "convex") {
         "three-point, kabsch, umeyama, horn, ransac, gnc, irls, minimax, l1"
-    );
+    } else {
+        "three-point, kabsch, umeyama, horn, ransac, gnc, irls"
+    };
+    assert_eq!(known, expected);
     assert!(error.to_string().contains("kabsch"));
 }
 
@@ -170,4 +172,55 @@ fn bad_parameters_are_invalid_parameter_errors_naming_them() {
     );
     invalid("kabsch", &[("parallelism", "sometimes")], "parallelism");
     invalid("three-point", &[("triple", "")], "triple");
+}
+
+#[test]
+fn the_length_parameters_are_the_thresholds_noise_bounds_and_scales() {
+    let mut lengths = Vec::new();
+    for info in methods() {
+        for param in &info.params {
+            // A listing's unit says "length" exactly for the length kinds.
+            assert_eq!(
+                param.unit.as_deref() == Some("length"),
+                param.is_length(),
+                "{} {}",
+                info.name,
+                param.name
+            );
+            if param.is_length() {
+                lengths.push(format!("{} {}", info.name, param.name));
+            }
+        }
+    }
+    assert_eq!(
+        lengths,
+        ["ransac threshold", "gnc noise-bound", "irls scale"]
+    );
+}
+
+#[test]
+fn the_json_listing_flattens_the_details_and_names_each_kind() {
+    let listing = serde_json::to_value(methods()).unwrap();
+    let ransac = listing
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|m| m["name"] == "ransac")
+        .unwrap();
+    assert_eq!(ransac["min_pairs"], 3);
+    assert_eq!(ransac["estimates_scale"], false);
+    let kind_of = |name: &str| {
+        ransac["params"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|p| p["name"] == name)
+            .map(|p| p["kind"].clone())
+            .unwrap()
+    };
+    assert_eq!(kind_of("threshold"), "length");
+    assert_eq!(kind_of("confidence"), "number");
+    assert_eq!(kind_of("max-iterations"), "count");
+    assert_eq!(kind_of("known-inliers"), "indices");
+    assert_eq!(kind_of("minimal"), "choice");
 }

@@ -8,7 +8,9 @@ mod robust_support;
 use framereg_core::testkit::conformance;
 use framereg_core::{Estimator, RegistrationError};
 use framereg_estimators::registry::create;
-use framereg_estimators::robust::{Irls, IrlsParams, Kernel, L1, Scale};
+#[cfg(feature = "convex")]
+use framereg_estimators::robust::L1;
+use framereg_estimators::robust::{Irls, IrlsParams, Kernel, Scale};
 use robust_support::{Contaminated, NOISE, distance};
 
 fn irls(kernel: Kernel) -> Irls {
@@ -77,6 +79,7 @@ fn a_fixed_scale_is_used_as_given() {
     );
 }
 
+#[cfg(feature = "convex")] // the cone-program `L1` is behind the default-on feature
 #[test]
 fn the_l1_kernel_reaches_the_cone_program_optimum() {
     let data = Contaminated::new(150, 0.2, 11);

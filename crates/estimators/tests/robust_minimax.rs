@@ -1,6 +1,7 @@
 //! `Minimax` and `L1`, the cone-program methods: conformance, a worst residual
 //! never above Kabsch's on the accuracy sets, agreement with a brute-force
 //! minimax search on small sets, the support multipliers, and the error paths.
+#![cfg(feature = "convex")]
 
 mod robust_support;
 

@@ -76,17 +76,23 @@ mod common;
 pub mod gnc;
 pub mod irls;
 pub mod kernels;
+#[cfg(feature = "convex")]
 pub mod l1;
+#[cfg(feature = "convex")]
 pub mod minimax;
 pub mod ransac;
 pub mod sampler;
 pub mod scoring;
+#[cfg(feature = "convex")]
 pub mod socp;
 
 pub use gnc::{Gnc, GncParams, Surrogate};
 pub use irls::{Irls, IrlsParams, Scale};
 pub use kernels::Kernel;
+#[cfg(feature = "convex")]
 pub use l1::L1;
+#[cfg(feature = "convex")]
 pub use minimax::Minimax;
 pub use ransac::{MinimalSolver, Ransac, RansacParams};
+#[cfg(feature = "convex")]
 pub use socp::SocpParams;

@@ -75,7 +75,7 @@ pub use element_wise::{AffineMap, ElementWise, ElementWiseReport};
 pub use karcher::Karcher;
 pub use markley::Markley;
 pub use median::GeodesicMedian;
-pub use registry::{MethodInfo, ParamSpec, create, methods};
+pub use registry::{AveragerDetails, MethodInfo, ParamSpec, create, methods};
 pub use sample::{Average, Convergence, Sample, Spread};
 pub use workspace::{Workspace, WorkspaceMean};
 

@@ -1,9 +1,10 @@
 //! The averaging registry: every method by its stable name, with its parameters,
 //! so that the command line (`framereg average --method NAME`) and the evaluation
 //! can list them and build one from text — the same shape as
-//! `framereg_estimators::registry`.
+//! `framereg_estimators::registry`, on the shared skeleton of
+//! `framereg_core::method_info`.
 
-use framereg_core::{Point3, Vector3};
+use framereg_core::{ParamDeclaration, ParamKind, Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::{
@@ -12,84 +13,72 @@ use super::{
 };
 use crate::error::FusionError;
 
-/// One parameter of a registered method.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
-pub struct ParamSpec {
-    /// The parameter's name, kebab-case.
-    pub name: String,
-    /// The unit of a numeric value (`"length"` for the caller's length unit), or
-    /// `None`.
-    pub unit: Option<String>,
-    /// The value used when the parameter is not given, as text.
-    pub default: String,
-    /// One line: what it does.
-    pub description: String,
-}
+// One parameter of a registered method: the registry skeleton's, shared with the
+// estimator registry of `framereg-estimators`.
+pub use framereg_core::ParamSpec;
 
-/// A registered averaging method.
+/// What a listing says about an averaging method beyond its name and
+/// parameters (flattened into [`MethodInfo`]'s JSON object).
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
-pub struct MethodInfo {
-    /// The name [`create`] takes (and the averager's [`name`](Averager::name)).
-    pub name: String,
-    /// One line: what it minimises and when to use it.
-    pub description: String,
-    /// The parameters [`create`] accepts.
-    pub params: Vec<ParamSpec>,
+pub struct AveragerDetails {
     /// Whether every input must carry a covariance.
     pub needs_covariance: bool,
 }
 
-#[derive(Clone, Copy)]
-struct Param {
-    name: &'static str,
-    unit: Option<&'static str>,
-    default: &'static str,
-    description: &'static str,
-}
+/// A registered averaging method: its `name` is the one [`create`] takes (and
+/// the averager's [`name`](Averager::name)), its `params` those [`create`]
+/// accepts, its `details` whether it needs covariances.
+///
+/// ```
+/// use framereg_fusion::average::methods;
+/// let covariance = methods().into_iter().find(|m| m.name == "covariance").unwrap();
+/// assert!(covariance.details.needs_covariance);
+/// ```
+pub type MethodInfo = framereg_core::MethodInfo<AveragerDetails>;
 
 struct Entry {
     name: &'static str,
     description: &'static str,
-    params: &'static [Param],
+    params: &'static [ParamDeclaration],
     needs_covariance: bool,
     build: fn(&Values<'_>) -> Result<Box<dyn Averager>, FusionError>,
 }
 
-const ITERATION_PARAMS: &[Param] = &[
-    Param {
+const ITERATION_PARAMS: &[ParamDeclaration] = &[
+    ParamDeclaration {
         name: "max-iterations",
-        unit: None,
+        kind: ParamKind::Count,
         default: "100",
         description: "most iterations before giving up (the best estimate is reported)",
     },
-    Param {
+    ParamDeclaration {
         name: "tolerance",
-        unit: None,
+        kind: ParamKind::Number,
         default: "1e-12",
         description: "converged when a step is below this (radians; relative to the largest translation)",
     },
 ];
 
-const MEDIAN_PARAMS: &[Param] = &[
-    Param {
+const MEDIAN_PARAMS: &[ParamDeclaration] = &[
+    ParamDeclaration {
         name: "max-iterations",
-        unit: None,
+        kind: ParamKind::Count,
         default: "1000",
         description: "most Weiszfeld iterations (convergence is linear)",
     },
     ITERATION_PARAMS[1],
 ];
 
-const WORKSPACE_PARAMS: &[Param] = &[
-    Param {
+const WORKSPACE_PARAMS: &[ParamDeclaration] = &[
+    ParamDeclaration {
         name: "center",
-        unit: Some("length"),
+        kind: ParamKind::LengthVector,
         default: "0,0,0",
         description: "centre of the work volume in the source frame, x,y,z",
     },
-    Param {
+    ParamDeclaration {
         name: "size",
-        unit: Some("length"),
+        kind: ParamKind::LengthVector,
         default: "1,1,1",
         description: "edge lengths of the (box) work volume, x,y,z; equal edges about the source origin give the chordal mean",
     },
@@ -192,20 +181,15 @@ const ENTRIES: &[Entry] = &[
 pub fn methods() -> Vec<MethodInfo> {
     ENTRIES
         .iter()
-        .map(|e| MethodInfo {
-            name: e.name.into(),
-            description: e.description.into(),
-            params: e
-                .params
-                .iter()
-                .map(|p| ParamSpec {
-                    name: p.name.into(),
-                    unit: p.unit.map(Into::into),
-                    default: p.default.into(),
-                    description: p.description.into(),
-                })
-                .collect(),
-            needs_covariance: e.needs_covariance,
+        .map(|e| {
+            MethodInfo::new(
+                e.name,
+                e.description,
+                e.params,
+                AveragerDetails {
+                    needs_covariance: e.needs_covariance,
+                },
+            )
         })
         .collect()
 }
