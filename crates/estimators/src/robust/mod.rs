@@ -14,6 +14,9 @@
 //! | `minimax` | [`Minimax`] | `max rᵢ`, by second-order-cone programs | not robust: trusts every pair | a tolerance cell: the smallest worst-case residual ("every seat within ±x mm") |
 //! | `l1` | [`L1`] | `Σ rᵢ`, by second-order-cone programs | 90 % | an independent check of `irls` with the L1 kernel |
 //!
+//! `minimax`, `l1` and [`socp`] need the default-on `convex` feature (the
+//! cone-program solver, clarabel; see the crate's "Crate features").
+//!
 //! The breakdown points are those of the `robust_outliers` example: 1 000 pairs
 //! in a 1 m cube, 0.1 mm noise, outliers uniform in the work volume, "recovered"
 //! meaning the exact inlier set and Kabsch-on-inliers to 1e-9 (`ransac`, `gnc`) or
