@@ -1141,7 +1141,7 @@ fn methods_lists_every_estimator() {
         assert!(text.contains(name), "{name} missing:\n{text}");
     }
     assert!(
-        text.contains("threshold=VALUE [length, in the data's length unit]"),
+        text.contains("confidence=VALUE [number] (default 0.999)"),
         "{text}"
     );
     let output = framereg(&["methods", "--json"]);

@@ -11,7 +11,8 @@ pub const LONG_ABOUT: &str = "\
 List every estimator `framereg register --method NAME` accepts: its name, a \
 one-line description, the fewest pairs it needs, whether it estimates a scale, \
 and its parameters (name, kind, unit, default, description) for `--param \
-KEY=VALUE`; a parameter of a length kind is in the data's length unit.";
+KEY=VALUE`. A parameter marked [length] is in the data's length unit and must \
+change with it; the others (counts, choices, unit-free numbers) do not.";
 
 const AFTER_HELP: &str = "\
 Examples:
@@ -62,14 +63,8 @@ pub fn run(args: &MethodsArgs) -> Result<(), CliError> {
             out.push_str(&format!("{:<width$}  no parameters\n", ""));
         }
         for param in &method.params {
-            let unit = if param.is_length() {
-                format!(" [{}, in the data's length unit]", param.kind.name())
-            } else {
-                match param.unit.as_deref() {
-                    Some(unit) => format!(" [{}, {unit}]", param.kind.name()),
-                    None => format!(" [{}]", param.kind.name()),
-                }
-            };
+            // `[length]` (the data's length unit) or `[rad]`; else the kind of value.
+            let unit = format!(" [{}]", param.unit.as_deref().unwrap_or(param.kind.name()));
             out.push_str(&format!(
                 "{:<width$}  --param {}=VALUE{unit} (default {}): {}\n",
                 "", param.name, param.default, param.description

@@ -71,6 +71,11 @@ pub type MethodInfo = framereg_core::MethodInfo<EstimatorDetails>;
 /// let umeyama = methods().into_iter().find(|m| m.name == "umeyama").unwrap();
 /// assert!(umeyama.details.estimates_scale);
 /// assert_eq!(umeyama.details.min_pairs, 3);
+/// let three_point = methods().into_iter().find(|m| m.name == "three-point").unwrap();
+/// let triple = &three_point.params[0];
+/// assert_eq!((triple.name.as_str(), triple.default.as_str()), ("triple", "first"));
+/// assert_eq!(triple.unit, None);
+/// assert_eq!(triple.kind, framereg_core::ParamKind::Choice);
 /// let ransac = methods().into_iter().find(|m| m.name == "ransac").unwrap();
 /// let lengths: Vec<&str> =
 ///     ransac.params.iter().filter(|p| p.is_length()).map(|p| p.name.as_str()).collect();

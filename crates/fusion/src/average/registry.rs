@@ -315,3 +315,43 @@ impl Values<'_> {
         Ok(convergence)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_the_work_volume_parameters_are_lengths() {
+        let mut lengths = Vec::new();
+        for info in methods() {
+            for param in &info.params {
+                assert_eq!(
+                    param.unit.as_deref() == Some("length"),
+                    param.is_length(),
+                    "{} {}",
+                    info.name,
+                    param.name
+                );
+                if param.is_length() {
+                    lengths.push(format!("{} {}", info.name, param.name));
+                }
+            }
+        }
+        assert_eq!(lengths, ["workspace center", "workspace size"]);
+    }
+
+    #[test]
+    fn the_json_listing_flattens_the_covariance_need() {
+        let listing = serde_json::to_value(methods()).unwrap();
+        let needing: Vec<&str> = listing
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|m| m["needs_covariance"] == true)
+            .map(|m| m["name"].as_str().unwrap())
+            .collect();
+        assert_eq!(needing, ["covariance"]);
+        assert_eq!(listing[0]["params"].as_array().map(Vec::len), Some(0));
+        assert_eq!(listing[3]["params"][0]["kind"], "count");
+    }
+}
