@@ -30,7 +30,7 @@ fn demo_runs_every_method() {
                 .find(|m| m.name == method)
                 .unwrap();
             assert!(
-                info.min_pairs as u64 > row["n_pairs"].as_u64().unwrap(),
+                info.details.min_pairs as u64 > row["n_pairs"].as_u64().unwrap(),
                 "{row}"
             );
             continue;

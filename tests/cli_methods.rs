@@ -12,6 +12,10 @@ fn methods_lists_every_estimator() {
     for name in ["kabsch", "umeyama", "horn", "three-point"] {
         assert!(text.contains(name), "{name} missing:\n{text}");
     }
+    assert!(
+        text.contains("confidence=VALUE [number] (default 0.999)"),
+        "{text}"
+    );
     let output = framereg(&["methods", "--json"]);
     assert_success(&output);
     let value = json(&stdout(&output));
@@ -31,7 +35,7 @@ fn methods_lists_every_estimator() {
                 .is_some_and(|d| !d.is_empty())
         );
         for param in method["params"].as_array().unwrap() {
-            for field in ["name", "unit", "default", "description"] {
+            for field in ["name", "kind", "unit", "default", "description"] {
                 assert!(param.get(field).is_some(), "{field} missing in {param}");
             }
         }

@@ -14,6 +14,7 @@ use crate::robust::median;
 use crate::wrench::Wrench;
 
 /// The frame a point is expressed in.
+#[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PointFrame {

@@ -14,6 +14,9 @@
 //! | `minimax` | [`Minimax`] | `max rᵢ`, by second-order-cone programs | not robust: trusts every pair | a tolerance cell: the smallest worst-case residual ("every seat within ±x mm") |
 //! | `l1` | [`L1`] | `Σ rᵢ`, by second-order-cone programs | 90 % | an independent check of `irls` with the L1 kernel |
 //!
+//! `minimax`, `l1` and [`socp`] need the default-on `convex` feature (the
+//! cone-program solver, clarabel; see the crate's "Crate features").
+//!
 //! The breakdown points are those of the `robust_outliers` example: 1 000 pairs
 //! in a 1 m cube, 0.1 mm noise, outliers uniform in the work volume, "recovered"
 //! meaning the exact inlier set and Kabsch-on-inliers to 1e-9 (`ransac`, `gnc`) or
@@ -76,17 +79,23 @@ pub(crate) mod common;
 pub mod gnc;
 pub mod irls;
 pub mod kernels;
+#[cfg(feature = "convex")]
 pub mod l1;
+#[cfg(feature = "convex")]
 pub mod minimax;
 pub mod ransac;
 pub mod sampler;
 pub mod scoring;
+#[cfg(feature = "convex")]
 pub mod socp;
 
 pub use gnc::{Gnc, GncParams, Surrogate};
 pub use irls::{Irls, IrlsParams, Scale};
 pub use kernels::Kernel;
+#[cfg(feature = "convex")]
 pub use l1::L1;
+#[cfg(feature = "convex")]
 pub use minimax::Minimax;
 pub use ransac::{MinimalMethod, Ransac, RansacParams};
+#[cfg(feature = "convex")]
 pub use socp::SocpParams;
