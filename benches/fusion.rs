@@ -2,7 +2,9 @@
 //! names against its baseline in the same group:
 //!
 //! - `average/K` (K = 3, 100, 10 000): every averaging method against
-//!   `elementwise` (target: `chordal` within 3× of it);
+//!   `elementwise` (target: `chordal` within 3× of it), and `chordal` through
+//!   `dyn Averager` against `chordal-plain-nalgebra`, the textbook chordal mean
+//!   written with nalgebra (target: within 2× at K = 100 and 10 000);
 //! - `local/fit-10000`: fitting 8 local zones to 10 000 pairs against one global
 //!   Kabsch fit (target: under 50 ms);
 //! - `local/query-100000`: blended and nearest-zone queries against the global
@@ -13,13 +15,17 @@
 //!   GP over 10⁵ points/s).
 //!
 //! Run: `cargo bench --bench fusion` (about three minutes); one group:
-//! `cargo bench --bench fusion -- local/query`.
+//! `cargo bench --bench fusion -- local/query`; the chordal comparison alone:
+//! `cargo bench --bench fusion -- 'average/.*/chordal'`.
 
 use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use framereg_core::{Estimator, Isometry3, Mapping, Point3, PointPair, Problem, Vector3};
+use framereg_core::{
+    Estimator, Isometry3, Mapping, Matrix3, Point3, PointPair, Problem, Rotation3, Translation3,
+    UnitQuaternion, Vector3,
+};
 use framereg_estimators::Kabsch;
 use framereg_fusion::average::{self, Averager, Sample, Workspace, WorkspaceMean};
 use framereg_fusion::field::{
@@ -93,6 +99,32 @@ fn registrations(k: usize) -> Vec<Sample> {
         .collect()
 }
 
+/// The textbook chordal mean with nalgebra, the baseline of `chordal`: the
+/// weighted sum of the rotation matrices, its polar factor by `Matrix3::svd` with
+/// the determinant fix, and the weighted mean translation, with the weights the
+/// averager uses when given none (`ŵₖ = 1/K`). No validation, no spread.
+fn plain_nalgebra_chordal(samples: &[Sample]) -> Option<Isometry3> {
+    let weight = 1.0 / samples.len() as f64;
+    let mut rotation_sum = Matrix3::zeros();
+    let mut translation_sum = Vector3::zeros();
+    for sample in samples {
+        let transform = &sample.target_from_source;
+        rotation_sum += transform.rotation.to_rotation_matrix().into_inner() * weight;
+        translation_sum += transform.translation.vector * weight;
+    }
+    let mut svd = rotation_sum.svd(true, true);
+    svd.sort_by_singular_values();
+    let (u, v_t) = (svd.u?, svd.v_t?);
+    let sign = (u * v_t).determinant().signum();
+    let rotation = Rotation3::from_matrix_unchecked(
+        u * Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, sign)) * v_t,
+    );
+    Some(Isometry3::from_parts(
+        Translation3::from(translation_sum),
+        UnitQuaternion::from_rotation_matrix(&rotation),
+    ))
+}
+
 fn averaging(c: &mut Criterion) {
     let workspace = Workspace::from_box(
         Point3::new(100.0, -600.0, -200.0),
@@ -116,6 +148,9 @@ fn averaging(c: &mut Criterion) {
                 b.iter(|| method.average(black_box(&samples), None).expect("averages"))
             });
         }
+        group.bench_function("chordal-plain-nalgebra", |b| {
+            b.iter(|| plain_nalgebra_chordal(black_box(&samples)).expect("finite"))
+        });
         let method = WorkspaceMean::new(workspace);
         group.bench_function("workspace", |b| {
             b.iter(|| method.average(black_box(&samples), None).expect("averages"))

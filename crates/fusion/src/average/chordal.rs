@@ -11,6 +11,12 @@
 //! `‖R − Rₖ‖_F² = 8 sin²(θₖ/2)`, it is the geodesic mean to second order in the
 //! spread, and exactly the quaternion mean of [`Markley`](super::Markley).
 //!
+//! Computation: one checking and summing pass ([`ChordalSums`]), the SVD, one
+//! lane-parallel pass for the [`Spread`](super::Spread) (see `spread.rs`).
+//! The mean equals the polar factor of the rounded `Σ ŵₖ Rₖ` that the iterative
+//! methods start from to within `2 ‖δM‖_F / (σ₂ + σ₃)`, `‖δM‖_F` a few ε (see
+//! `chordal_sums.rs`), and the translation and scale to the bit.
+//!
 //! Invariance: left- and right-invariant in the rotation (`polar(G M H) =
 //! G polar(M) H`), so averaging `G Tₖ` gives `G T̄`. The translation mean is
 //! not right-invariant: it depends on where the source origin is (use
@@ -20,8 +26,12 @@
 use framereg_core::{Isometry3, Translation3};
 use serde::{Deserialize, Serialize};
 
+use super::chordal_sums::ChordalSums;
+use super::prepared::assemble;
+use super::spread::spread_of_samples;
 use super::{Average, Averager, Prepared, Sample};
 use crate::error::FusionError;
+use crate::projection::{Projection, nearest_rotation};
 use crate::warning::Warning;
 
 /// The chordal L2 mean: SVD projection of the mean rotation matrix, arithmetic
@@ -46,6 +56,57 @@ impl Chordal {
     pub fn new() -> Self {
         Self
     }
+
+    /// The mean alone, without the spread and the warnings of
+    /// [`average`](Averager::average): the same transform and scale, and the
+    /// projection (its singular values say whether the mean is unique).
+    ///
+    /// # Errors
+    /// The input errors of [`Averager::average`].
+    ///
+    /// ```
+    /// use framereg_core::{Isometry3, Vector3};
+    /// use framereg_fusion::average::{Averager, Chordal, Sample};
+    /// let samples = [0.1, 0.2, 0.3].map(|a| Sample::new(Isometry3::rotation(Vector3::x() * a)));
+    /// let fit = Chordal::new().fit(&samples, None)?;
+    /// assert!(fit.projection.is_unique());
+    /// let average = Chordal::new().average(&samples, None)?;
+    /// assert_eq!(fit.target_from_source, average.target_from_source);
+    /// # Ok::<(), framereg_fusion::FusionError>(())
+    /// ```
+    pub fn fit(
+        &self,
+        samples: &[Sample],
+        weights: Option<&[f64]>,
+    ) -> Result<ChordalFit, FusionError> {
+        Ok(fit_sums(&ChordalSums::new(samples, weights)?)?.0)
+    }
+}
+
+/// The chordal mean without its spread: what [`Chordal::fit`] returns.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChordalFit {
+    /// `(polar(Σ ŵₖ Rₖ), Σ ŵₖ tₖ)`.
+    pub target_from_source: Isometry3,
+    /// `exp(Σ ŵₖ ln sₖ)`, exactly 1 for rigid inputs.
+    pub scale: f64,
+    /// The projection of `Σ ŵₖ Rₖ` onto SO(3).
+    pub projection: Projection,
+}
+
+/// The fit of the sums, and their total weight.
+fn fit_sums(sums: &ChordalSums) -> Result<(ChordalFit, f64), FusionError> {
+    let projection =
+        nearest_rotation(&sums.rotation).ok_or_else(|| FusionError::non_finite("mean", 0))?;
+    let fit = ChordalFit {
+        target_from_source: Isometry3::from_parts(
+            Translation3::from(sums.translation),
+            projection.rotation,
+        ),
+        scale: sums.scale,
+        projection,
+    };
+    Ok((fit, sums.total_weight))
 }
 
 impl Averager for Chordal {
@@ -54,14 +115,23 @@ impl Averager for Chordal {
     }
 
     fn average(&self, samples: &[Sample], weights: Option<&[f64]>) -> Result<Average, FusionError> {
-        let prepared = Prepared::new(samples, weights)?;
-        chordal_mean(&prepared, Self::NAME)
+        let (fit, total) = fit_sums(&ChordalSums::new(samples, weights)?)?;
+        let mean = fit.target_from_source;
+        let spread = spread_of_samples(samples, weights, total, &mean);
+        let mut average = assemble(Self::NAME, mean, fit.scale, 0, spread);
+        if !fit.projection.is_unique() {
+            average.warnings.push(Warning::NonUniqueProjection {
+                singular_values: fit.projection.singular_values,
+            });
+        }
+        Ok(average)
     }
 }
 
-/// The chordal mean of prepared input (also the start of the iterative means).
+/// The chordal mean of prepared input, the start of the iterative means: the
+/// polar factor of `Σ ŵₖ Rₖ` from the renormalised quaternions.
 pub(crate) fn chordal_mean(prepared: &Prepared, method: &str) -> Result<Average, FusionError> {
-    let projection = crate::projection::nearest_rotation(&prepared.mean_rotation_matrix())
+    let projection = nearest_rotation(&prepared.mean_rotation_matrix())
         .ok_or_else(|| FusionError::non_finite("mean", 0))?;
     let mean = Isometry3::from_parts(
         Translation3::from(prepared.mean_translation()),

@@ -55,8 +55,10 @@
 //! # Ok::<(), framereg_fusion::FusionError>(())
 //! ```
 
+mod atan2;
 mod biinvariant;
 mod chordal;
+mod chordal_sums;
 mod covariance;
 mod covariance_serde;
 mod element_wise;
@@ -66,10 +68,11 @@ mod median;
 mod prepared;
 mod registry;
 mod sample;
+mod spread;
 mod workspace;
 
 pub use biinvariant::BiInvariant;
-pub use chordal::Chordal;
+pub use chordal::{Chordal, ChordalFit};
 pub use covariance::CovarianceFusion;
 pub use element_wise::{AffineMap, ElementWise, ElementWiseReport};
 pub use karcher::Karcher;
@@ -77,6 +80,7 @@ pub use markley::Markley;
 pub use median::GeodesicMedian;
 pub use registry::{MethodInfo, ParamSpec, create, methods};
 pub use sample::{Average, Convergence, Sample, Spread};
+pub use spread::spread;
 pub use workspace::{Workspace, WorkspaceMean};
 
 use crate::error::FusionError;

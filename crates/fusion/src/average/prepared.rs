@@ -3,10 +3,10 @@
 use std::collections::BTreeMap;
 use std::f64::consts::FRAC_PI_2;
 
-use framereg_core::metrics::rotation_angle;
 use framereg_core::{Isometry3, Matrix3, UnitQuaternion, Vector3};
 
 use super::sample::{Average, Sample, Spread};
+use super::spread::{SpreadInput, spread_about};
 use crate::error::FusionError;
 use crate::warning::Warning;
 
@@ -35,22 +35,7 @@ pub(crate) struct Prepared {
 impl Prepared {
     /// Validates `samples` and `weights`.
     pub(crate) fn new(samples: &[Sample], weights: Option<&[f64]>) -> Result<Self, FusionError> {
-        if samples.is_empty() {
-            return Err(FusionError::empty("registrations"));
-        }
-        if let Some(weights) = weights {
-            if weights.len() != samples.len() {
-                return Err(FusionError::WeightCount {
-                    weights: weights.len(),
-                    inputs: samples.len(),
-                });
-            }
-            for (index, &weight) in weights.iter().enumerate() {
-                if !(weight.is_finite() && weight >= 0.0) {
-                    return Err(FusionError::BadWeight { index, weight });
-                }
-            }
-        }
+        check_weights(samples, weights)?;
         let mut prepared = Self {
             transforms: Vec::with_capacity(samples.len()),
             scales: Vec::with_capacity(samples.len()),
@@ -62,12 +47,6 @@ impl Prepared {
         let mut total = 0.0;
         for (index, sample) in samples.iter().enumerate() {
             let transform = checked_transform(sample, index)?;
-            if !(sample.scale.is_finite() && sample.scale > 0.0) {
-                return Err(FusionError::BadScale {
-                    index,
-                    scale: sample.scale,
-                });
-            }
             let weight = weights.map_or(1.0, |w| w[index]);
             if weight == 0.0 {
                 continue;
@@ -135,22 +114,13 @@ impl Prepared {
         if largest > 0.0 { largest } else { 1.0 }
     }
 
-    /// The spread of the inputs about `mean`.
+    /// The spread of the inputs about `mean` (see [`spread_about`]).
     pub(crate) fn spread(&self, mean: &Isometry3) -> Spread {
-        let mut spread = Spread::default();
-        let (mut rotation_sq, mut translation_sq) = (0.0, 0.0);
-        let inverse_rotation = mean.rotation.inverse();
-        for (t, w) in self.transforms.iter().zip(&self.weights) {
-            let angle = rotation_angle(&(inverse_rotation * t.rotation));
-            let distance = (t.translation.vector - mean.translation.vector).norm();
-            spread.max_rotation = spread.max_rotation.max(angle);
-            spread.max_translation = spread.max_translation.max(distance);
-            rotation_sq += w * angle * angle;
-            translation_sq += w * distance * distance;
-        }
-        spread.rms_rotation = rotation_sq.sqrt();
-        spread.rms_translation = translation_sq.sqrt();
-        spread
+        spread_about(mean, self.len(), |k| SpreadInput {
+            rotation: self.transforms[k].rotation.into_inner(),
+            translation: self.transforms[k].translation.vector,
+            weight: self.weights[k],
+        })
     }
 
     /// The [`Average`] of `method` at `mean`, with the spread and the wide-spread
@@ -163,24 +133,69 @@ impl Prepared {
         iterations: usize,
     ) -> Average {
         let spread = self.spread(&mean);
-        let mut warnings = Vec::new();
-        if spread.max_rotation > FRAC_PI_2 {
-            warnings.push(Warning::WideSpread {
-                max_rotation: spread.max_rotation,
+        assemble(method, mean, scale, iterations, spread)
+    }
+}
+
+/// The [`Average`] of `method` at `mean` with its `spread`, and the wide-spread
+/// warning when the inputs lie more than π/2 from the mean.
+pub(crate) fn assemble(
+    method: &str,
+    mean: Isometry3,
+    scale: f64,
+    iterations: usize,
+    spread: Spread,
+) -> Average {
+    let mut warnings = Vec::new();
+    if spread.max_rotation > FRAC_PI_2 {
+        warnings.push(Warning::WideSpread {
+            max_rotation: spread.max_rotation,
+        });
+    }
+    Average {
+        method: method.to_string(),
+        target_from_source: mean,
+        scale,
+        covariance: None,
+        iterations,
+        spread,
+        element_wise: None,
+        extra: BTreeMap::new(),
+        warnings,
+    }
+}
+
+/// Checks the list itself: not empty, one weight per sample, every weight finite
+/// and non-negative (the first bad one is named).
+pub(crate) fn check_weights(
+    samples: &[Sample],
+    weights: Option<&[f64]>,
+) -> Result<(), FusionError> {
+    if samples.is_empty() {
+        return Err(FusionError::empty("registrations"));
+    }
+    if let Some(weights) = weights {
+        if weights.len() != samples.len() {
+            return Err(FusionError::WeightCount {
+                weights: weights.len(),
+                inputs: samples.len(),
             });
         }
-        Average {
-            method: method.to_string(),
-            target_from_source: mean,
-            scale,
-            covariance: None,
-            iterations,
-            spread,
-            element_wise: None,
-            extra: BTreeMap::new(),
-            warnings,
+        for (index, &weight) in weights.iter().enumerate() {
+            if !(weight.is_finite() && weight >= 0.0) {
+                return Err(FusionError::BadWeight { index, weight });
+            }
         }
     }
+    Ok(())
+}
+
+/// `Σ wₖ` in input order (the number of samples when unweighted): the divisor of
+/// the normalised weights `ŵₖ = wₖ / Σ w`.
+pub(crate) fn total_weight(samples: &[Sample], weights: Option<&[f64]>) -> f64 {
+    weights.map_or(samples.len() as f64, |w| {
+        w.iter().fold(0.0, |sum, w| sum + w)
+    })
 }
 
 /// The rotation matrix of a unit quaternion.
@@ -188,8 +203,24 @@ pub(crate) fn rotation_matrix(q: &UnitQuaternion) -> Matrix3 {
     q.to_rotation_matrix().into_inner()
 }
 
-/// The sample's rigid part with a unit quaternion, or the error saying why not.
+/// The sample's rigid part with its quaternion renormalised, or the error saying
+/// why not (see [`check_sample`]).
 fn checked_transform(sample: &Sample, index: usize) -> Result<Isometry3, FusionError> {
+    check_sample(sample, index)?;
+    let mut out = sample.target_from_source;
+    out.rotation = UnitQuaternion::new_normalize(out.rotation.into_inner());
+    Ok(out)
+}
+
+/// Checks one sample: finite quaternion and translation, a quaternion within
+/// `UNIT_TOLERANCE` of unit norm, a finite positive scale. Returns the squared
+/// norm of the quaternion.
+#[inline]
+pub(crate) fn check_sample(sample: &Sample, index: usize) -> Result<f64, FusionError> {
+    /// Squared norms surely inside `1 ± UNIT_TOLERANCE` (a margin of 10⁻⁹ beyond
+    /// rounding), accepted without the square root.
+    const INNER_LOW: f64 = (1.0 - UNIT_TOLERANCE) * (1.0 - UNIT_TOLERANCE) * (1.0 + 1e-9);
+    const INNER_HIGH: f64 = (1.0 + UNIT_TOLERANCE) * (1.0 + UNIT_TOLERANCE) * (1.0 - 1e-9);
     let t = &sample.target_from_source;
     let coords = t.rotation.quaternion().coords;
     if !coords
@@ -199,14 +230,21 @@ fn checked_transform(sample: &Sample, index: usize) -> Result<Isometry3, FusionE
     {
         return Err(FusionError::non_finite("registration", index));
     }
-    let norm = coords.norm();
-    if (norm - 1.0).abs() > UNIT_TOLERANCE {
-        return Err(FusionError::invalid_parameter(
-            "target_from_source.rotation",
-            format!("registration {index}: the quaternion has norm {norm}, not 1"),
-        ));
+    let norm_squared = coords.norm_squared();
+    if !(INNER_LOW..=INNER_HIGH).contains(&norm_squared) {
+        let norm = norm_squared.sqrt();
+        if (norm - 1.0).abs() > UNIT_TOLERANCE {
+            return Err(FusionError::invalid_parameter(
+                "target_from_source.rotation",
+                format!("registration {index}: the quaternion has norm {norm}, not 1"),
+            ));
+        }
     }
-    let mut out = *t;
-    out.rotation = UnitQuaternion::new_normalize(t.rotation.into_inner());
-    Ok(out)
+    if !(sample.scale.is_finite() && sample.scale > 0.0) {
+        return Err(FusionError::BadScale {
+            index,
+            scale: sample.scale,
+        });
+    }
+    Ok(norm_squared)
 }
