@@ -4,7 +4,10 @@
 //! - `average/K` (K = 3, 100, 10 000): every averaging method against
 //!   `elementwise` (target: `chordal` within 3× of it), and `chordal` through
 //!   `dyn Averager` against `chordal-plain-nalgebra`, the textbook chordal mean
-//!   written with nalgebra (target: within 2× at K = 100 and 10 000);
+//!   written with nalgebra (target: within 2× at K = 100 and 10 000), and the
+//!   two parts of `chordal` apart, `chordal-part-mean` (`Chordal::fit`) and
+//!   `chordal-part-spread` (`average::spread` about it; target: no more than the
+//!   mean);
 //! - `local/fit-10000`: fitting 8 local zones to 10 000 pairs against one global
 //!   Kabsch fit (target: under 50 ms);
 //! - `local/query-100000`: blended and nearest-zone queries against the global
@@ -22,12 +25,13 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use framereg_core::metrics::rotation_error;
 use framereg_core::{
     Estimator, Isometry3, Mapping, Matrix3, Point3, PointPair, Problem, Rotation3, Translation3,
     UnitQuaternion, Vector3,
 };
 use framereg_estimators::Kabsch;
-use framereg_fusion::average::{self, Averager, Sample, Workspace, WorkspaceMean};
+use framereg_fusion::average::{self, Averager, Chordal, Sample, Workspace, WorkspaceMean};
 use framereg_fusion::field::{
     GaussianProcess, GpConfig, GpHyperparameters, RbfConfig, ThinPlateSpline,
 };
@@ -148,8 +152,30 @@ fn averaging(c: &mut Criterion) {
                 b.iter(|| method.average(black_box(&samples), None).expect("averages"))
             });
         }
+        let plain = plain_nalgebra_chordal(&samples).expect("finite");
+        let chordal = Chordal::new().fit(&samples, None).expect("averages");
+        assert!(
+            rotation_error(&plain, &chordal.target_from_source) < 1e-14
+                && (plain.translation.vector - chordal.target_from_source.translation.vector)
+                    .norm()
+                    < 1e-9,
+            "the baseline computes the chordal mean"
+        );
         group.bench_function("chordal-plain-nalgebra", |b| {
             b.iter(|| plain_nalgebra_chordal(black_box(&samples)).expect("finite"))
+        });
+        // The two parts of `chordal`: the mean alone, and the spread about it
+        // (with its own input checks, which `average` does once for both).
+        group.bench_function("chordal-part-mean", |b| {
+            b.iter(|| {
+                Chordal::new()
+                    .fit(black_box(&samples), None)
+                    .expect("averages")
+            })
+        });
+        let mean = chordal.target_from_source;
+        group.bench_function("chordal-part-spread", |b| {
+            b.iter(|| average::spread(black_box(&samples), None, &mean).expect("spread"))
         });
         let method = WorkspaceMean::new(workspace);
         group.bench_function("workspace", |b| {

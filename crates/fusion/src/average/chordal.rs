@@ -145,3 +145,139 @@ pub(crate) fn chordal_mean(prepared: &Prepared, method: &str) -> Result<Average,
     }
     Ok(average)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use framereg_core::metrics::{orthogonality_defect, rotation_error};
+    use framereg_core::{UnitQuaternion, Vector3};
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// `k` registrations about a random centre, rotations within `spread` rad
+    /// of it; with `off_unit`, quaternions stored up to 5·10⁻⁷ off unit norm (as
+    /// a file may hold them; the check accepts 10⁻⁶).
+    fn registrations(seed: u64, k: usize, spread: f64, off_unit: bool) -> Vec<Sample> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let center =
+            UnitQuaternion::from_scaled_axis(Vector3::from_fn(|_, _| rng.random_range(-2.0..2.0)));
+        (0..k)
+            .map(|_| {
+                let axis = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0));
+                let turn = UnitQuaternion::from_scaled_axis(
+                    axis.normalize() * rng.random_range(0.0..spread),
+                );
+                let mut q = (turn * center).into_inner();
+                if off_unit {
+                    q *= 1.0 + rng.random_range(-5e-7..5e-7);
+                }
+                let translation = Vector3::from_fn(|_, _| rng.random_range(-500.0..500.0));
+                let scale = if seed % 2 == 0 {
+                    1.0
+                } else {
+                    rng.random_range(0.99..1.01)
+                };
+                Sample::new(Isometry3::from_parts(
+                    translation.into(),
+                    UnitQuaternion::new_unchecked(q),
+                ))
+                .with_scale(scale)
+            })
+            .collect()
+    }
+
+    fn weights(seed: u64, k: usize) -> Vec<f64> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed + 1000);
+        (0..k)
+            .map(|i| {
+                if i % 7 == 3 {
+                    0.0
+                } else {
+                    rng.random_range(0.1..3.0)
+                }
+            })
+            .collect()
+    }
+
+    /// The one-pass mean against the polar factor of the sum of renormalised
+    /// rotation matrices (what the iterative methods start from): translation and
+    /// scale to the bit, the rotation within the perturbation bound of the polar
+    /// factor, `2 ‖δM‖_F / (σ₂ + σ₃)` with `‖δM‖_F ≤ 24 ε` (8 ε an entry), plus
+    /// 16 ε for the two SVDs' own rounding.
+    #[test]
+    fn the_mean_is_the_renormalised_mean_to_rounding() {
+        let mut worst_ratio: f64 = 0.0;
+        for seed in 0..60 {
+            let k = [1, 2, 3, 7, 100, 1000][seed as usize % 6];
+            let spread = [1e-9, 1e-3, 0.05, 0.5, 1.5, 3.0][(seed / 6) as usize % 6];
+            let samples = registrations(seed, k, spread, seed % 3 == 1);
+            let w = weights(seed, k);
+            for weights in [None, Some(w.as_slice())] {
+                if weights.is_some_and(|w| w.iter().all(|&x| x == 0.0)) {
+                    continue;
+                }
+                let fast = Chordal::new().average(&samples, weights).unwrap();
+                let reference =
+                    chordal_mean(&Prepared::new(&samples, weights).unwrap(), Chordal::NAME)
+                        .unwrap();
+                assert_eq!(
+                    fast.target_from_source.translation,
+                    reference.target_from_source.translation
+                );
+                assert_eq!(fast.scale, reference.scale);
+                let fit = Chordal::new().fit(&samples, weights).unwrap();
+                let [_, s2, s3] = fit.projection.singular_values;
+                let bound = 48.0 * f64::EPSILON / (s2 + s3) + 16.0 * f64::EPSILON;
+                let angle = rotation_error(&fast.target_from_source, &reference.target_from_source);
+                assert!(
+                    angle <= bound,
+                    "seed {seed}, K = {k}, spread {spread}: {angle:e} > {bound:e}"
+                );
+                worst_ratio = worst_ratio.max(angle / bound);
+                assert_eq!(fast.warnings.len(), reference.warnings.len());
+            }
+        }
+        // The bound is not vacuous: it is within three orders of what happens.
+        assert!(worst_ratio > 1e-3, "worst ratio {worst_ratio:e}");
+    }
+
+    #[test]
+    fn the_mean_rotation_is_orthonormal_with_determinant_one() {
+        for (seed, k, spread) in [
+            (2, 10_000, 0.02),
+            (4, 10_000, 3.0),
+            (6, 3, 1e-12),
+            (8, 50, 2.0),
+        ] {
+            for off_unit in [false, true] {
+                let samples = registrations(seed, k, spread, off_unit);
+                let mean = Chordal::new().average(&samples, None).unwrap();
+                let r = mean
+                    .target_from_source
+                    .rotation
+                    .to_rotation_matrix()
+                    .into_inner();
+                let defect = orthogonality_defect(&r);
+                let determinant = r.determinant();
+                assert!(
+                    defect < 1e-15,
+                    "K = {k}, spread {spread}: ‖RᵀR − I‖ = {defect:e}"
+                );
+                assert!(
+                    (determinant - 1.0).abs() < 1e-15,
+                    "K = {k}, spread {spread}: det R = {determinant}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_fit_is_the_mean_of_the_average() {
+        let samples = registrations(5, 200, 0.3, true);
+        let w = weights(5, 200);
+        let fit = Chordal::new().fit(&samples, Some(&w)).unwrap();
+        let average = Chordal::new().average(&samples, Some(&w)).unwrap();
+        assert_eq!(fit.target_from_source, average.target_from_source);
+        assert_eq!(fit.scale, average.scale);
+    }
+}

@@ -109,7 +109,7 @@ impl Lanes {
             let sine = (vi * vi + vj * vj + vk * vk).sqrt();
             angle[lane] = 2.0 * atan2_first_quadrant(sine, w.abs());
             let d = batch[lane].translation - mean_translation;
-            distance_squared[lane] = d.x * d.x + d.y * d.y + d.z * d.z;
+            distance_squared[lane] = d.norm_squared();
         }
         for lane in 0..LANES {
             let weight = batch[lane].weight;
@@ -195,5 +195,131 @@ pub(crate) fn spread_of_samples(
         Some(weights) => spread_about(about, samples.len(), |k| {
             input(&samples[k], weights[k] / total)
         }),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use framereg_core::UnitQuaternion;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// The spread one input at a time with the C library's `atan2`, from
+    /// renormalised quaternions (the definition).
+    fn sequential(samples: &[Sample], weights: &[f64], about: &Isometry3) -> Spread {
+        let total: f64 = weights.iter().sum();
+        let mut spread = Spread::default();
+        let (mut rotation_sq, mut translation_sq) = (0.0, 0.0);
+        for (sample, w) in samples.iter().zip(weights) {
+            if *w == 0.0 {
+                continue;
+            }
+            let w = w / total;
+            let q = UnitQuaternion::new_normalize(sample.target_from_source.rotation.into_inner());
+            let relative = about.rotation.inverse() * q;
+            let angle = 2.0 * relative.imag().norm().atan2(relative.w.abs());
+            let distance =
+                (sample.target_from_source.translation.vector - about.translation.vector).norm();
+            spread.max_rotation = spread.max_rotation.max(angle);
+            spread.max_translation = spread.max_translation.max(distance);
+            rotation_sq += w * angle * angle;
+            translation_sq += w * distance * distance;
+        }
+        spread.rms_rotation = rotation_sq.sqrt();
+        spread.rms_translation = translation_sq.sqrt();
+        spread
+    }
+
+    /// The stated accuracy: angles within 4 ulp of the C library plus 2·10⁻¹⁶
+    /// rad of rounding in the relative quaternion (8 ε in all, plus 8 ε relative),
+    /// sums within `(K + 8) ε` relative.
+    #[test]
+    fn agrees_with_the_definition_to_rounding() {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        for case in 0..40 {
+            let k = [1, 3, 4, 5, 9, 64, 1001][case % 7];
+            let spread = [1e-10, 1e-4, 0.1, 1.0, 2.5, 3.14][case % 6];
+            let about = Isometry3::new(
+                Vector3::from_fn(|_, _| rng.random_range(-100.0..100.0)),
+                Vector3::from_fn(|_, _| rng.random_range(-2.0..2.0)),
+            );
+            let samples: Vec<Sample> = (0..k)
+                .map(|_| {
+                    let turn = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0)).normalize()
+                        * rng.random_range(0.0..spread);
+                    let mut q =
+                        (UnitQuaternion::from_scaled_axis(turn) * about.rotation).into_inner();
+                    q *= 1.0 + rng.random_range(-5e-7..5e-7);
+                    let offset = Vector3::from_fn(|_, _| rng.random_range(-spread..spread));
+                    Sample::new(Isometry3::from_parts(
+                        (about.translation.vector + offset).into(),
+                        UnitQuaternion::new_unchecked(q),
+                    ))
+                })
+                .collect();
+            let weights: Vec<f64> = (0..k)
+                .map(|i| {
+                    if i % 5 == 2 {
+                        0.0
+                    } else {
+                        rng.random_range(0.5..2.0)
+                    }
+                })
+                .collect();
+            if weights.iter().all(|&w| w == 0.0) {
+                continue;
+            }
+            let fast = super::spread(&samples, Some(&weights), &about).unwrap();
+            let exact = sequential(&samples, &weights, &about);
+            let eps = f64::EPSILON;
+            let close = |a: f64, b: f64, relative: f64, absolute: f64| {
+                (a - b).abs() <= relative * b + absolute
+            };
+            let sum_relative = (k as f64 + 8.0) * eps;
+            assert!(
+                close(fast.max_rotation, exact.max_rotation, 8.0 * eps, 8.0 * eps),
+                "case {case}: {fast:?} vs {exact:?}"
+            );
+            assert!(
+                close(
+                    fast.rms_rotation,
+                    exact.rms_rotation,
+                    sum_relative + 8.0 * eps,
+                    8.0 * eps
+                ),
+                "case {case}: {fast:?} vs {exact:?}"
+            );
+            assert!(
+                close(fast.max_translation, exact.max_translation, 0.0, 0.0),
+                "case {case}: {fast:?} vs {exact:?}"
+            );
+            assert!(
+                close(
+                    fast.rms_translation,
+                    exact.rms_translation,
+                    sum_relative + 4.0 * eps,
+                    0.0
+                ),
+                "case {case}: {fast:?} vs {exact:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn bad_input_is_named() {
+        let good = Sample::new(Isometry3::identity());
+        let mut bad = good;
+        bad.target_from_source.translation.vector.y = f64::NAN;
+        let error = spread(&[good, bad], None, &Isometry3::identity()).unwrap_err();
+        assert!(
+            matches!(error, FusionError::NonFinite { index: 1, .. }),
+            "{error:?}"
+        );
+        let error = spread(&[good], Some(&[0.0]), &Isometry3::identity()).unwrap_err();
+        assert!(
+            matches!(error, FusionError::AllWeightsZero { inputs: 1 }),
+            "{error:?}"
+        );
     }
 }
