@@ -116,9 +116,9 @@ impl Prepared {
 
     /// The spread of the inputs about `mean` (see [`spread_about`]).
     pub(crate) fn spread(&self, mean: &Isometry3) -> Spread {
-        spread_about(mean, self.len(), |k| SpreadInput {
-            rotation: self.transforms[k].rotation.into_inner(),
-            translation: self.transforms[k].translation.vector,
+        spread_about(mean, &self.transforms, |k, transform| SpreadInput {
+            rotation: transform.rotation.into_inner(),
+            translation: transform.translation.vector,
             weight: self.weights[k],
         })
     }
@@ -215,12 +215,39 @@ fn checked_transform(sample: &Sample, index: usize) -> Result<Isometry3, FusionE
 /// Checks one sample: finite quaternion and translation, a quaternion within
 /// `UNIT_TOLERANCE` of unit norm, a finite positive scale. Returns the squared
 /// norm of the quaternion.
-#[inline]
+///
+/// The common case costs a few instructions: `x · 0` is 0 exactly when `x` is
+/// finite, and squared norms well inside the tolerance need no square root. Any
+/// other input goes to [`sample_error`], which makes the exact tests.
+#[inline(always)]
 pub(crate) fn check_sample(sample: &Sample, index: usize) -> Result<f64, FusionError> {
     /// Squared norms surely inside `1 ± UNIT_TOLERANCE` (a margin of 10⁻⁹ beyond
     /// rounding), accepted without the square root.
     const INNER_LOW: f64 = (1.0 - UNIT_TOLERANCE) * (1.0 - UNIT_TOLERANCE) * (1.0 + 1e-9);
     const INNER_HIGH: f64 = (1.0 + UNIT_TOLERANCE) * (1.0 + UNIT_TOLERANCE) * (1.0 - 1e-9);
+    let t = &sample.target_from_source;
+    let q = t.rotation.quaternion();
+    let v = &t.translation.vector;
+    let probe =
+        (q.i * 0.0 + q.j * 0.0) + (q.k * 0.0 + q.w * 0.0) + (v.x * 0.0 + v.y * 0.0) + v.z * 0.0;
+    let norm_squared = q.coords.norm_squared();
+    let scale = sample.scale;
+    let fine = probe == 0.0
+        && norm_squared >= INNER_LOW
+        && norm_squared <= INNER_HIGH
+        && scale > 0.0
+        && scale < f64::INFINITY;
+    if fine {
+        Ok(norm_squared)
+    } else {
+        sample_error(sample, index)
+    }
+}
+
+/// The exact checks of [`check_sample`], off the common path.
+#[cold]
+#[inline(never)]
+fn sample_error(sample: &Sample, index: usize) -> Result<f64, FusionError> {
     let t = &sample.target_from_source;
     let coords = t.rotation.quaternion().coords;
     if !coords
@@ -231,14 +258,12 @@ pub(crate) fn check_sample(sample: &Sample, index: usize) -> Result<f64, FusionE
         return Err(FusionError::non_finite("registration", index));
     }
     let norm_squared = coords.norm_squared();
-    if !(INNER_LOW..=INNER_HIGH).contains(&norm_squared) {
-        let norm = norm_squared.sqrt();
-        if (norm - 1.0).abs() > UNIT_TOLERANCE {
-            return Err(FusionError::invalid_parameter(
-                "target_from_source.rotation",
-                format!("registration {index}: the quaternion has norm {norm}, not 1"),
-            ));
-        }
+    let norm = norm_squared.sqrt();
+    if (norm - 1.0).abs() > UNIT_TOLERANCE {
+        return Err(FusionError::invalid_parameter(
+            "target_from_source.rotation",
+            format!("registration {index}: the quaternion has norm {norm}, not 1"),
+        ));
     }
     if !(sample.scale.is_finite() && sample.scale > 0.0) {
         return Err(FusionError::BadScale {

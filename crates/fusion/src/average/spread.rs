@@ -40,22 +40,26 @@ pub(crate) struct SpreadInput {
     pub weight: f64,
 }
 
-/// The spread of `count` inputs, `input(k)` for `k < count`, about `mean`.
+/// The spread of `items` about `mean`, `input(k, &items[k])` giving input `k`.
 #[inline]
-pub(crate) fn spread_about(
+pub(crate) fn spread_about<T>(
     mean: &Isometry3,
-    count: usize,
-    input: impl Fn(usize) -> SpreadInput,
+    items: &[T],
+    input: impl Fn(usize, &T) -> SpreadInput,
 ) -> Spread {
     let mean_rotation = mean.rotation.quaternion();
     let mean_translation = mean.translation.vector;
     let mut lanes = Lanes::default();
-    let full = count - count % LANES;
-    for start in (0..full).step_by(LANES) {
-        let batch: [SpreadInput; LANES] = std::array::from_fn(|lane| input(start + lane));
+    let chunks = items.chunks_exact(LANES);
+    let tail = chunks.remainder();
+    let full = items.len() - tail.len();
+    for (chunk_index, chunk) in chunks.enumerate() {
+        let start = chunk_index * LANES;
+        let batch: [SpreadInput; LANES] =
+            std::array::from_fn(|lane| input(start + lane, &chunk[lane]));
         lanes.add(mean_rotation, &mean_translation, &batch);
     }
-    if full < count {
+    if !tail.is_empty() {
         // The tail, padded with inputs of zero weight at the mean.
         let padding = SpreadInput {
             rotation: *mean_rotation,
@@ -63,11 +67,8 @@ pub(crate) fn spread_about(
             weight: 0.0,
         };
         let batch: [SpreadInput; LANES] = std::array::from_fn(|lane| {
-            if full + lane < count {
-                input(full + lane)
-            } else {
-                padding
-            }
+            tail.get(lane)
+                .map_or(padding, |item| input(full + lane, item))
         });
         lanes.add(mean_rotation, &mean_translation, &batch);
     }
@@ -190,10 +191,10 @@ pub(crate) fn spread_of_samples(
     match weights {
         None => {
             let uniform = 1.0 / total;
-            spread_about(about, samples.len(), |k| input(&samples[k], uniform))
+            spread_about(about, samples, |_, sample| input(sample, uniform))
         }
-        Some(weights) => spread_about(about, samples.len(), |k| {
-            input(&samples[k], weights[k] / total)
+        Some(weights) => spread_about(about, samples, |k, sample| {
+            input(sample, weights[k] / total)
         }),
     }
 }
