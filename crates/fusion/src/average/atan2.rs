@@ -64,12 +64,28 @@ pub(crate) fn atan2_first_quadrant(y: f64, x: f64) -> f64 {
         0.0
     };
     let t = numerator / denominator;
-    let u = t * t;
-    let mut p = ATAN_OVER_T[0];
-    for c in &ATAN_OVER_T[1..] {
-        p = p * u + c;
-    }
-    offset + t * p
+    offset + t * atan_over_t(t * t)
+}
+
+/// `P(u)` by Estrin's scheme (pairs, then pairs of pairs with `u²`, `u⁴`, `u⁸`):
+/// the same terms as Horner's rule with a dependency chain of five steps instead
+/// of eleven (Knuth, TAOCP vol. 2, §4.6.4).
+#[inline(always)]
+fn atan_over_t(u: f64) -> f64 {
+    let c = &ATAN_OVER_T;
+    let (u2, u4) = (u * u, u * u * (u * u));
+    let u8 = u4 * u4;
+    // c[11] is the constant term, c[0] the coefficient of u¹¹.
+    let a0 = c[11] + c[10] * u;
+    let a1 = c[9] + c[8] * u;
+    let a2 = c[7] + c[6] * u;
+    let a3 = c[5] + c[4] * u;
+    let a4 = c[3] + c[2] * u;
+    let a5 = c[1] + c[0] * u;
+    let b0 = a0 + a1 * u2;
+    let b1 = a2 + a3 * u2;
+    let b2 = a4 + a5 * u2;
+    (b0 + b1 * u4) + b2 * u8
 }
 
 #[cfg(test)]
