@@ -172,7 +172,7 @@ mod tests {
                     q *= 1.0 + rng.random_range(-5e-7..5e-7);
                 }
                 let translation = Vector3::from_fn(|_, _| rng.random_range(-500.0..500.0));
-                let scale = if seed % 2 == 0 {
+                let scale = if seed.is_multiple_of(2) {
                     1.0
                 } else {
                     rng.random_range(0.99..1.01)

@@ -233,8 +233,7 @@ pub(crate) fn check_sample(sample: &Sample, index: usize) -> Result<f64, FusionE
     let norm_squared = q.coords.norm_squared();
     let scale = sample.scale;
     let fine = probe == 0.0
-        && norm_squared >= INNER_LOW
-        && norm_squared <= INNER_HIGH
+        && (INNER_LOW..=INNER_HIGH).contains(&norm_squared)
         && scale > 0.0
         && scale < f64::INFINITY;
     if fine {

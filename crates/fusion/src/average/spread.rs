@@ -240,7 +240,7 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(3);
         for case in 0..40 {
             let k = [1, 3, 4, 5, 9, 64, 1001][case % 7];
-            let spread = [1e-10, 1e-4, 0.1, 1.0, 2.5, 3.14][case % 6];
+            let spread = [1e-10, 1e-4, 0.1, 1.0, 2.5, 3.1][case % 6];
             let about = Isometry3::new(
                 Vector3::from_fn(|_, _| rng.random_range(-100.0..100.0)),
                 Vector3::from_fn(|_, _| rng.random_range(-2.0..2.0)),
