@@ -55,8 +55,10 @@
 //! # Ok::<(), framereg_fusion::FusionError>(())
 //! ```
 
+mod atan2;
 mod biinvariant;
 mod chordal;
+mod chordal_sums;
 mod covariance;
 mod covariance_serde;
 mod element_wise;
@@ -67,10 +69,11 @@ mod prepared;
 mod registry;
 mod sample;
 pub(crate) mod sample_file;
+mod spread;
 mod workspace;
 
 pub use biinvariant::BiInvariant;
-pub use chordal::Chordal;
+pub use chordal::{Chordal, ChordalFit};
 pub use covariance::CovarianceFusion;
 pub use element_wise::{AffineMap, ElementWise, ElementWiseReport};
 pub use karcher::Karcher;
@@ -78,6 +81,7 @@ pub use markley::Markley;
 pub use median::GeodesicMedian;
 pub use registry::{AveragerDetails, MethodInfo, ParamSpec, create, methods};
 pub use sample::{Average, Convergence, Sample, Spread};
+pub use spread::spread;
 pub use workspace::{Workspace, WorkspaceMean};
 
 use crate::error::FusionError;
