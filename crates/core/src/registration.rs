@@ -252,7 +252,6 @@ impl Registration {
         self.diagnostics.max_residual = largest;
     }
 
-
     /// RMS residual, unweighted, over the inliers when a mask is set (so never over
     /// pairs of zero weight), over every pair otherwise.
     pub fn rms(&self) -> f64 {
