@@ -151,26 +151,11 @@ impl RigidConsistency {
         culprit_search: CulpritSearch,
     ) -> Self {
         let comparisons = Comparisons::new(problem, centroids, spread_ratio, compare_scaled);
-        let mut worst: Option<DistanceDisagreement> = None;
-        if comparisons.all_pairs {
-            worst = worst_of_all_pairs(problem, comparisons.divisor);
+        let mut worst = if comparisons.all_pairs {
+            worst_of_all_pairs(problem, comparisons.divisor)
         } else {
-            comparisons.for_each(|first, second, source, target| {
-                let difference = (source - target).abs();
-                if worst.is_none_or(|w| difference > w.difference) {
-                    worst = Some(DistanceDisagreement {
-                        first,
-                        second,
-                        source_distance: source,
-                        target_distance: target,
-                        difference,
-                        relative: 0.0,
-                        likely_culprit: None,
-                        culprit_median_difference: 0.0,
-                    });
-                }
-            });
-        }
+            worst_about_anchors(problem, centroids, comparisons.anchors, comparisons.divisor)
+        };
         if let Some(worst) = worst.as_mut() {
             worst.relative = if source_rms_spread > 0.0 {
                 worst.difference / source_rms_spread
@@ -388,6 +373,124 @@ fn worst_of_all_pairs(problem: &Problem<'_>, divisor: f64) -> Option<DistanceDis
     })
 }
 
+/// The worst disagreement of the anchor scheme (above [`ALL_PAIRS_LIMIT`] pairs):
+/// the same pair, distances and difference as the visit of
+/// [`Comparisons::for_each`] finds (the first largest difference in its order:
+/// by pair, then the centroid, the first anchor, the second), in blocks whose
+/// coordinates are gathered by column, so that the compiler vectorises the
+/// distances (the square roots dominate). A block's position is looked up only
+/// when it beats the best so far; the winner's distances are then taken again as
+/// the visit takes them, so that the report is the same to the bit.
+fn worst_about_anchors(
+    problem: &Problem<'_>,
+    (source_centroid, target_centroid): (Point3, Point3),
+    anchors: [usize; 2],
+    divisor: f64,
+) -> Option<DistanceDisagreement> {
+    const BLOCK: usize = 256;
+    let pairs = problem.pairs();
+    let rigid = divisor == 1.0;
+    // The points every pair is compared with: the centroids and the two anchors.
+    let references = [
+        (source_centroid, target_centroid),
+        (pairs[anchors[0]].source, pairs[anchors[0]].target),
+        (pairs[anchors[1]].source, pairs[anchors[1]].target),
+    ];
+    let mut index = [0usize; BLOCK];
+    let mut columns = [[0.0f64; BLOCK]; 6];
+    let mut differences = [[0.0f64; BLOCK]; 3];
+    // (pair, which reference, difference)
+    let mut best: Option<(usize, usize, f64)> = None;
+    let mut counted = (0..pairs.len()).filter(|&i| problem.weight(i) > 0.0);
+    loop {
+        let mut len = 0;
+        for i in counted.by_ref().take(BLOCK) {
+            let pair = &pairs[i];
+            index[len] = i;
+            let coordinates = [
+                pair.source.x,
+                pair.source.y,
+                pair.source.z,
+                pair.target.x,
+                pair.target.y,
+                pair.target.z,
+            ];
+            for (column, value) in columns.iter_mut().zip(coordinates) {
+                column[len] = value;
+            }
+            len += 1;
+        }
+        if len == 0 {
+            break;
+        }
+        let [sx, sy, sz, tx, ty, tz] = &columns;
+        let (sx, sy, sz) = (&sx[..len], &sy[..len], &sz[..len]);
+        let (tx, ty, tz) = (&tx[..len], &ty[..len], &tz[..len]);
+        let indices = &index[..len];
+        for (slot, ((p, q), out)) in references.iter().zip(&mut differences).enumerate() {
+            let out = &mut out[..len];
+            // A pair is not compared with itself as an anchor.
+            let itself = if slot == 0 {
+                usize::MAX
+            } else {
+                anchors[slot - 1]
+            };
+            for k in 0..len {
+                let (dx, dy, dz) = (sx[k] - p.x, sy[k] - p.y, sz[k] - p.z);
+                let (ex, ey, ez) = (tx[k] - q.x, ty[k] - q.y, tz[k] - q.z);
+                let source = (dx * dx + dy * dy + dz * dz).sqrt();
+                let target = (ex * ex + ey * ey + ez * ez).sqrt();
+                let target = if rigid { target } else { target / divisor };
+                let difference = (source - target).abs();
+                out[k] = if indices[k] == itself {
+                    f64::NEG_INFINITY
+                } else {
+                    difference
+                };
+            }
+        }
+        let block_largest = differences
+            .iter()
+            .flat_map(|column| column[..len].iter().copied())
+            .fold(f64::NEG_INFINITY, f64::max);
+        if best.is_none_or(|(_, _, top)| block_largest > top)
+            && let Some((k, slot)) = (0..len)
+                .flat_map(|k| (0..3).map(move |slot| (k, slot)))
+                .find(|&(k, slot)| differences[slot][k] == block_largest)
+        {
+            best = Some((indices[k], slot, block_largest));
+        }
+    }
+    let (first, slot, _) = best?;
+    let pair = &pairs[first];
+    let (second, source, target) = match slot {
+        0 => (
+            None,
+            (pair.source - source_centroid).norm(),
+            (pair.target - target_centroid).norm(),
+        ),
+        _ => {
+            let anchor = anchors[slot - 1];
+            (
+                Some(anchor),
+                (pair.source - pairs[anchor].source).norm(),
+                (pair.target - pairs[anchor].target).norm(),
+            )
+        }
+    };
+    let target = if rigid { target } else { target / divisor };
+    Some(DistanceDisagreement {
+        first,
+        second,
+        source_distance: source,
+        target_distance: target,
+        difference: (source - target).abs(),
+        relative: 0.0,
+        likely_culprit: None,
+        culprit_median_difference: 0.0,
+    })
+}
+
 /// The pair whose median disagreement stands out (at least twice the next
 /// largest, and positive), with that median; `None` with fewer than four pairs
 /// compared, where a median of two or fewer distances cannot tell the bad point
@@ -485,4 +588,97 @@ fn anchor_medians(comparisons: &Comparisons<'_>) -> Vec<(usize, f64)> {
         medians.extend(upper_median_in_place(list).map(|m| (index, m)));
     }
     medians
+}
+
+#[cfg(test)]
+mod fast_path_tests {
+    use super::*;
+    use crate::pair::PointPair;
+
+    /// The first largest difference of [`Comparisons::for_each`]'s visit: what
+    /// the fast paths must find.
+    fn worst_by_visit(comparisons: &Comparisons<'_>) -> Option<DistanceDisagreement> {
+        let mut worst: Option<DistanceDisagreement> = None;
+        comparisons.for_each(|first, second, source, target| {
+            let difference = (source - target).abs();
+            if worst.is_none_or(|w| difference > w.difference) {
+                worst = Some(DistanceDisagreement {
+                    first,
+                    second,
+                    source_distance: source,
+                    target_distance: target,
+                    difference,
+                    relative: 0.0,
+                    likely_culprit: None,
+                    culprit_median_difference: 0.0,
+                });
+            }
+        });
+        worst
+    }
+
+    /// A small deterministic generator (no dependency): points in a 1000-wide
+    /// cube, targets rotated and shifted with noise, some far off, some tied.
+    fn pairs(count: usize, seed: u64) -> Vec<PointPair> {
+        let mut state = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        (0..count)
+            .map(|i| {
+                let p = [next() * 1000.0, next() * 1000.0, next() * 1000.0];
+                let noise = if i % 17 == 5 { 40.0 } else { 1e-3 };
+                let q = [
+                    -p[1] + 5.0 + noise * (next() - 0.5),
+                    p[0] - 3.0 + noise * (next() - 0.5),
+                    p[2] + 1.0 + noise * (next() - 0.5),
+                ];
+                PointPair::from_arrays(p, q)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_fast_paths_find_what_the_visit_finds_to_the_bit() {
+        for count in [2, 3, 7, 40, 64, 65, 300, 1000] {
+            for seed in 0..4 {
+                let pairs = pairs(count, seed);
+                let mut weights: Vec<f64> = (0..count).map(|i| (i % 5) as f64).collect();
+                weights[0] = 0.0; // the first anchor is then a later pair
+                let weighted: [Option<&[f64]>; 2] = [None, Some(&weights)];
+                for weights in weighted {
+                    let mut problem = Problem::new(&pairs);
+                    if let Some(weights) = weights {
+                        problem = problem.with_weights(weights);
+                    }
+                    let centroids = (
+                        Point3::new(500.0, 500.0, 500.0),
+                        Point3::new(-495.0, 497.0, 501.0),
+                    );
+                    for (ratio, scaled) in [(1.0, false), (1.3, true)] {
+                        let comparisons = Comparisons::new(&problem, centroids, ratio, scaled);
+                        let fast = if comparisons.all_pairs {
+                            worst_of_all_pairs(&problem, comparisons.divisor)
+                        } else {
+                            worst_about_anchors(
+                                &problem,
+                                centroids,
+                                comparisons.anchors,
+                                comparisons.divisor,
+                            )
+                        };
+                        assert_eq!(
+                            fast,
+                            worst_by_visit(&comparisons),
+                            "{count} pairs, seed {seed}, weighted {}, ratio {ratio}",
+                            weights.is_some()
+                        );
+                    }
+                }
+            }
+        }
+    }
 }
