@@ -14,7 +14,7 @@
 //! Groups are laid out so that each ratio that matters is measured in one run:
 //!
 //! - `kabsch-vs-plain-nalgebra` (32 pairs): the full `Kabsch::estimate`, the
-//!   allocation-free kernel `kabsch_into`, and a plain nalgebra implementation
+//!   allocation-free kernel `kernels::kabsch`, and a plain nalgebra implementation
 //!   (centroids, a covariance loop, `Matrix3::svd`, the determinant fix); and the
 //!   rotation kernel alone against the SVD alone, on the same matrices.
 //! - `bandwidth` (10⁵ and 10⁶ pairs): the kernel against the floor of reading the
@@ -26,7 +26,7 @@
 //!   10⁵ and 10⁶ pairs (the full `estimate`: validation, pre-fit checks, fit,
 //!   residuals).
 //! - `minimal` (3 pairs): the kernels a consensus loop calls per hypothesis, the
-//!   paper's `three_point_transform` and `kabsch_into`.
+//!   paper's `three_point_transform` and `kernels::kabsch`.
 //!
 //! All data are generated outside the timed closures from fixed seeds. The sample
 //! counts and times are modest so that a full run takes a few minutes on two cores.
@@ -43,7 +43,7 @@ use framereg_core::{
     Translation3, UnitQuaternion, Vector3,
 };
 use framereg_estimators::Kabsch;
-use framereg_estimators::kabsch::{RigidFit, kabsch_into, kabsch_into_with};
+use framereg_estimators::kernels;
 use framereg_estimators::parallel::{PARALLEL_CROSSOVER, Parallelism, accumulate_moments_with};
 use framereg_estimators::registry::create;
 use framereg_estimators::rotation::best_rotation;
@@ -166,12 +166,10 @@ fn kabsch_vs_plain_nalgebra(c: &mut Criterion) {
             black_box(plain_nalgebra(black_box(&sets[next])))
         })
     });
-    let mut fit = RigidFit::identity();
     group.bench_function("kabsch-kernel", |b| {
         b.iter(|| {
             next = (next + 1) % SETS;
-            kabsch_into(black_box(&sets[next]), None, &mut fit);
-            black_box(&fit);
+            black_box(kernels::kabsch(black_box(&sets[next]), None));
         })
     });
     group.bench_function("kabsch-estimate", |b| {
@@ -221,14 +219,12 @@ fn bandwidth(c: &mut Criterion) {
     for count in [100_000usize, 1_000_000] {
         let pairs = noisy_pairs(&mut rng, count);
         group.throughput(Throughput::Elements(count as u64));
-        let mut fit = RigidFit::identity();
         group.bench_with_input(
             BenchmarkId::new("kabsch-kernel", count),
             &pairs,
             |b, pairs| {
                 b.iter(|| {
-                    kabsch_into(black_box(pairs), None, &mut fit);
-                    black_box(&fit);
+                    black_box(kernels::kabsch(black_box(pairs), None));
                 })
             },
         );
@@ -242,8 +238,11 @@ fn bandwidth(c: &mut Criterion) {
             &pairs,
             |b, pairs| {
                 b.iter(|| {
-                    kabsch_into_with(black_box(pairs), None, Parallelism::Sequential, &mut fit);
-                    black_box(&fit);
+                    black_box(kernels::kabsch_with(
+                        black_box(pairs),
+                        None,
+                        Parallelism::Sequential,
+                    ));
                 })
             },
         );
@@ -342,12 +341,10 @@ fn minimal(c: &mut Criterion) {
             black_box(three_point_transform(source, target))
         })
     });
-    let mut fit = RigidFit::identity();
     group.bench_function("kabsch-kernel", |b| {
         b.iter(|| {
             next = (next + 1) % SETS;
-            kabsch_into(black_box(&sets[next]), None, &mut fit);
-            black_box(&fit);
+            black_box(kernels::kabsch(black_box(&sets[next]), None));
         })
     });
     group.finish();

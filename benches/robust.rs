@@ -15,7 +15,7 @@
 //!   (Cauchy and Geman–McClure, 30 %) against one weighted `Kabsch` solve
 //!   (target: under 20 of them), both as `Kabsch::estimate` (with the pre-fit
 //!   checks, which on these contaminated data include the search for the likely
-//!   mis-measured pair) and as the kernel `kabsch_into` alone;
+//!   mis-measured pair) and as the kernel `kernels::kabsch` alone;
 //! - `minimax/32-pairs`: `Minimax` and `L1` on 32 pairs, 10 % outliers (target:
 //!   minimax under 20 ms).
 //!
@@ -35,7 +35,7 @@ use framereg_bench::ratio_timer::RatioTimer;
 use framereg_bench::scenario::Contaminated;
 use framereg_core::{Estimator, PointPair, Problem};
 use framereg_estimators::Kabsch;
-use framereg_estimators::kabsch::{RigidFit, kabsch_into};
+use framereg_estimators::kernels;
 use framereg_estimators::parallel::Parallelism;
 use framereg_estimators::robust::scoring::msac_score;
 use framereg_estimators::robust::{
@@ -104,8 +104,7 @@ fn ransac_groups(c: &mut Criterion) {
 
 /// One minimal Kabsch solve on three pairs and one MSAC pass over all of them.
 fn minimal_solve_plus_score(pairs: &[PointPair]) -> f64 {
-    let mut fit = RigidFit::identity();
-    kabsch_into(&[pairs[10], pairs[500], pairs[900]], None, &mut fit);
+    let fit = kernels::kabsch(&[pairs[10], pairs[500], pairs[900]], None);
     msac_score(&fit.target_from_source, pairs, 1.0).cost
 }
 
@@ -137,12 +136,10 @@ fn reweighting_groups(c: &mut Criterion) {
                 .unwrap()
         })
     });
-    let mut fit = RigidFit::identity();
+    // The id keeps its old name (`kabsch_into` before the kernels returned by
+    // value), so that BENCHMARKS.md's history compares.
     group.bench_function("kabsch-into-weighted", |b| {
-        b.iter(|| {
-            kabsch_into(black_box(&half), Some(&weights), &mut fit);
-            black_box(&fit);
-        })
+        b.iter(|| black_box(kernels::kabsch(black_box(&half), Some(&weights))))
     });
     group.finish();
 }
@@ -201,8 +198,7 @@ fn print_ratios() {
     // The solve alone: on contaminated data the estimate's pre-fit checks also
     // look for the likely mis-measured pair, which costs more than the solve.
     let weighted_kernel = || {
-        let mut fit = RigidFit::identity();
-        kabsch_into(&pairs, Some(&weights), &mut fit);
+        let fit = kernels::kabsch(&pairs, Some(&weights));
         black_box(fit);
     };
 
@@ -268,7 +264,7 @@ fn print_ratios() {
         );
         println!(
             "ratio {name}: {time:.1} us = {:.1} weighted kabsch estimates ({baseline:.2} us) [target: < 20]; \
-             {time_again:.1} us = {:.1} weighted kabsch_into solves ({kernel:.2} us)",
+             {time_again:.1} us = {:.1} weighted kernel solves ({kernel:.2} us)",
             time / baseline,
             time_again / kernel
         );

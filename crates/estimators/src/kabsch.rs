@@ -23,9 +23,10 @@
 //!
 //! Besides the [`Estimator`] implementation, which validates, diagnoses and reports
 //! residuals, the module has an allocation-free hot path for composite methods
-//! (RANSAC hypotheses, local refits, Monte Carlo): [`kabsch_into`] (and
-//! [`kabsch_into_with`]) and [`fit_moments`] / [`fit_cross_moments`] write a
-//! [`RigidFit`] and nothing else. On 32 pairs `kabsch_into` is about 3.5× faster
+//! (RANSAC hypotheses, local refits, Monte Carlo): [`kabsch`] (and
+//! [`kabsch_with`]) and [`fit_moments`] / [`fit_cross_moments`] return a
+//! [`RigidFit`] by value and nothing else (gathered with the other kernels in
+//! [`crate::kernels`]). On 32 pairs the kernel is about 3.5× faster
 //! than a plain nalgebra implementation (centroids, covariance, `Matrix3::svd`,
 //! determinant fix), and `estimate` takes about five times as long as that plain
 //! one, most of it the pre-fit checks (every pairwise distance compared between
@@ -220,10 +221,10 @@ pub fn fit_moments(moments: &PairMoments) -> RigidFit {
 /// let fit = fit_cross_moments(&accumulate_cross_moments(&pairs, None));
 /// assert!((fit.target_from_source.inverse() * truth).translation.vector.norm() < 1e-14);
 /// ```
-// Always inlined, so that the `*_into` kernels build the fit in the caller's
-// storage. Left to the compiler, the choice moved with unrelated code: once
-// out of line, the result went through a memcpy, which made the 32-pair
-// `kabsch_into` about 7 % slower (BENCHMARKS.md).
+// Always inlined, so that the kernels build the fit in the caller's storage.
+// Left to the compiler, the choice moved with unrelated code: once out of
+// line, the result went through a memcpy, which made the 32-pair kernel about
+// 7 % slower (BENCHMARKS.md).
 #[inline(always)]
 pub fn fit_cross_moments(moments: &CrossMoments) -> RigidFit {
     let (source_centroid, target_centroid, cross_covariance) = moments.centred();
@@ -235,59 +236,57 @@ pub fn fit_cross_moments(moments: &CrossMoments) -> RigidFit {
     )
 }
 
-/// The allocation-free hot path: the weighted least-squares rigid fit of `pairs`
-/// written into `out`, with no validation and no diagnostics (one pass over the
+/// The allocation-free hot path: the weighted least-squares rigid fit of `pairs`,
+/// returned by value, with no validation and no diagnostics (one pass over the
 /// pairs for [`CrossMoments`], the rotation kernel, the translation).
 ///
 /// The input is not checked: with no pair, zero total weight or non-finite values,
-/// `out` is not [finite](RigidFit::is_finite), and degenerate geometry (coincident
-/// or collinear points) gives *a* minimiser, not an error. Validate once with
-/// [`Problem::validate`] and [`Diagnostics::prefit`](framereg_core::Diagnostics::prefit) when that matters. Parallel
-/// above [`PARALLEL_CROSSOVER`](crate::parallel::PARALLEL_CROSSOVER) pairs (same
-/// bits as sequential).
+/// the fit is not [finite](RigidFit::is_finite), and degenerate geometry
+/// (coincident or collinear points) gives *a* minimiser, not an error. Validate
+/// once with [`Problem::validate`] and
+/// [`Diagnostics::prefit`](framereg_core::Diagnostics::prefit) when that matters.
+/// Parallel above [`PARALLEL_CROSSOVER`](crate::parallel::PARALLEL_CROSSOVER)
+/// pairs (same bits as sequential).
 ///
 /// ```
 /// use framereg_core::{Isometry3, PointPair, Vector3};
-/// use framereg_estimators::kabsch::{kabsch_into, RigidFit};
+/// use framereg_estimators::kernels::kabsch;
 /// let truth = Isometry3::new(Vector3::new(10.0, 0.0, -5.0), Vector3::new(0.0, 1.0, 0.0));
 /// let pairs: Vec<PointPair> = [[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 3.0, 0.0]]
 ///     .iter()
 ///     .map(|&p| PointPair::new(p.into(), truth * nalgebra::Point3::from(p)))
 ///     .collect();
-/// let mut fit = RigidFit::identity();
-/// kabsch_into(&pairs, None, &mut fit);
+/// let fit = kabsch(&pairs, None);
 /// assert!((fit.target_from_source.inverse() * truth).rotation.angle() < 1e-15);
 /// assert_eq!(fit.weight_sum, 3.0);
 /// ```
-pub fn kabsch_into(pairs: &[PointPair], weights: Option<&[f64]>, out: &mut RigidFit) {
-    kabsch_into_with(pairs, weights, Parallelism::Auto, out);
+pub fn kabsch(pairs: &[PointPair], weights: Option<&[f64]>) -> RigidFit {
+    kabsch_with(pairs, weights, Parallelism::Auto)
 }
 
-/// [`kabsch_into`] with an explicit [`Parallelism`] (e.g. `Sequential` for the
-/// many small fits of a consensus loop that is itself parallel); the same bits for
+/// [`kabsch`] with an explicit [`Parallelism`] (e.g. `Sequential` for the many
+/// small fits of a consensus loop that is itself parallel); the same bits for
 /// every choice.
 ///
 /// ```
 /// use framereg_core::PointPair;
-/// use framereg_estimators::{kabsch::{kabsch_into_with, RigidFit}, parallel::Parallelism};
+/// use framereg_estimators::{kernels::kabsch_with, parallel::Parallelism};
 /// let pairs: Vec<PointPair> = (0..100)
 ///     .map(|i| {
 ///         let f = i as f64;
 ///         PointPair::from_arrays([f, f.sin(), f.cos()], [-f.sin(), f, f.cos() + 1.0])
 ///     })
 ///     .collect();
-/// let (mut one, mut many) = (RigidFit::identity(), RigidFit::identity());
-/// kabsch_into_with(&pairs, None, Parallelism::Sequential, &mut one);
-/// kabsch_into_with(&pairs, None, Parallelism::Parallel, &mut many);
+/// let one = kabsch_with(&pairs, None, Parallelism::Sequential);
+/// let many = kabsch_with(&pairs, None, Parallelism::Parallel);
 /// assert_eq!(one, many);
 /// ```
-pub fn kabsch_into_with(
+pub fn kabsch_with(
     pairs: &[PointPair],
     weights: Option<&[f64]>,
     parallelism: Parallelism,
-    out: &mut RigidFit,
-) {
-    *out = fit_cross_moments(&accumulate_rigid_moments(pairs, weights, parallelism));
+) -> RigidFit {
+    fit_cross_moments(&accumulate_rigid_moments(pairs, weights, parallelism))
 }
 
 /// Assembles the fit: `t = c_q − R c_p`.
@@ -317,11 +316,8 @@ mod tests {
 
     #[test]
     fn empty_input_is_not_finite_and_does_not_panic() {
-        let mut fit = RigidFit::identity();
-        kabsch_into(&[], None, &mut fit);
-        assert!(!fit.is_finite());
+        assert!(!kabsch(&[], None).is_finite());
         let pairs = [PointPair::from_arrays([0.0; 3], [1.0; 3]); 3];
-        kabsch_into(&pairs, Some(&[0.0, 0.0, 0.0]), &mut fit);
-        assert!(!fit.is_finite());
+        assert!(!kabsch(&pairs, Some(&[0.0, 0.0, 0.0])).is_finite());
     }
 }

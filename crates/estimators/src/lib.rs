@@ -59,7 +59,9 @@
 //! draws hypotheses with a [`MinimalSolver`] and refits with a [`WeightedSolver`],
 //! GNC and IRLS solve every iteration with a [`WeightedSolver`]. [`Kabsch`],
 //! [`Umeyama`], [`Horn`] and [`ThreePoint`] implement both on their allocation-free
-//! kernels, and [`EstimatorSolver`] adapts any estimator, a user's own included.
+//! kernels ([`kernels`]: each returns its fit by value, validates nothing and
+//! allocates nothing), and [`EstimatorSolver`] adapts any estimator, a user's own
+//! included.
 //!
 //! ## The registry
 //! [`registry::methods`] lists every method with its parameters and
@@ -122,6 +124,7 @@
 
 pub mod horn;
 pub mod kabsch;
+pub mod kernels;
 pub mod parallel;
 pub mod registry;
 pub mod robust;

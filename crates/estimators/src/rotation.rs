@@ -212,7 +212,7 @@ impl SignedSvd {
     /// struct in memory. Such a hand-over costs more than its loads: when the
     /// reader loads 16 bytes that the writer stored as two 8-byte halves, the
     /// store cannot be forwarded and the load waits for the cache (on the
-    /// 32-pair `kabsch_into`, the cross-covariance handed to an out-of-line
+    /// 32-pair kernel, the cross-covariance handed to an out-of-line
     /// `best_rotation` and the rotation handed back to the fit cost about a
     /// seventh of its time: `BENCHMARKS.md`).
     #[inline(always)]

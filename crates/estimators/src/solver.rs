@@ -41,11 +41,11 @@ use framereg_core::{Estimator, Fit, Isometry3, PointPair, Problem};
 use serde::{Deserialize, Serialize};
 
 use crate::horn::Horn;
-use crate::kabsch::{Kabsch, kabsch_into_with};
+use crate::kabsch::{Kabsch, kabsch_with};
 use crate::parallel::Parallelism;
 use crate::robust::common::CentredPairs;
 use crate::three_point::{ThreePoint, three_point_transform};
-use crate::umeyama::{Umeyama, umeyama_into_with};
+use crate::umeyama::{Umeyama, umeyama_with};
 
 /// What a minimal solver makes of three pairs: `target ≈ scale · target_from_source
 /// * source` (scale exactly 1 for rigid solvers).
@@ -187,8 +187,7 @@ impl MinimalSolver for Kabsch {
     }
 
     fn solve_minimal(&self, sample: &[PointPair; 3]) -> Option<Hypothesis> {
-        let mut fit = crate::kabsch::RigidFit::identity();
-        kabsch_into_with(sample, None, Parallelism::Sequential, &mut fit);
+        let fit = kabsch_with(sample, None, Parallelism::Sequential);
         Hypothesis::rigid(fit.target_from_source)
     }
 }
@@ -202,8 +201,7 @@ impl WeightedSolver for Kabsch {
         if !enough_weight(pairs, weights) {
             return None;
         }
-        let mut fit = crate::kabsch::RigidFit::identity();
-        kabsch_into_with(pairs, weights, self.parallelism, &mut fit);
+        let fit = kabsch_with(pairs, weights, self.parallelism);
         fit.is_finite().then(|| fit.to_fit())
     }
 
@@ -222,8 +220,7 @@ impl MinimalSolver for Umeyama {
     }
 
     fn solve_minimal(&self, sample: &[PointPair; 3]) -> Option<Hypothesis> {
-        let mut fit = crate::umeyama::SimilarityFit::identity();
-        umeyama_into_with(sample, None, Parallelism::Sequential, &mut fit);
+        let fit = umeyama_with(sample, None, Parallelism::Sequential);
         Hypothesis::similarity(fit.target_from_source, fit.scale)
     }
 }
@@ -241,8 +238,7 @@ impl WeightedSolver for Umeyama {
         if !enough_weight(pairs, weights) {
             return None;
         }
-        let mut fit = crate::umeyama::SimilarityFit::identity();
-        umeyama_into_with(pairs, weights, self.parallelism, &mut fit);
+        let fit = umeyama_with(pairs, weights, self.parallelism);
         fit.is_finite().then(|| {
             Fit::new(fit.target_from_source, fit.scale)
                 .with_rotation_figures(fit.rotation.singular_values, fit.rotation.reflection())

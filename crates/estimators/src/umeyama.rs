@@ -212,8 +212,8 @@ pub fn fit_moments(moments: &PairMoments) -> SimilarityFit {
 /// let fit = fit_cross_moments(&accumulate_cross_moments(&pairs, None));
 /// assert!((fit.scale - 0.5).abs() < 1e-15);
 /// ```
-// Always inlined, so that `umeyama_into` builds the fit in the caller's storage,
-// as `kabsch::fit_cross_moments` is for `kabsch_into` (whose 32-pair time grew
+// Always inlined, so that `umeyama` builds the fit in the caller's storage,
+// as `kabsch::fit_cross_moments` is for `kabsch` (whose 32-pair time grew
 // by about 7 % when the compiler once left it out of line, behind a memcpy).
 #[inline(always)]
 pub fn fit_cross_moments(moments: &CrossMoments) -> SimilarityFit {
@@ -227,51 +227,44 @@ pub fn fit_cross_moments(moments: &CrossMoments) -> SimilarityFit {
     )
 }
 
-/// The allocation-free hot path: the weighted least-squares similarity fit of
-/// `pairs` written into `out`, with no validation and no diagnostics.
-///
-/// The input is not checked: with no pair, zero total weight, a source without
-/// spread or non-finite values, `out` is not [finite](SimilarityFit::is_finite).
+/// The allocation-free hot path: the weighted least-squares similarity of
+/// `pairs`, returned by value, with no validation and no diagnostics.
 ///
 /// ```
 /// use framereg_core::{Isometry3, PointPair, Vector3};
-/// use framereg_estimators::umeyama::{umeyama_into, SimilarityFit};
+/// use framereg_estimators::kernels::umeyama;
 /// let truth = Isometry3::new(Vector3::new(10.0, 0.0, -5.0), Vector3::new(0.0, 1.0, 0.0));
 /// let pairs: Vec<PointPair> = [[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 3.0, 0.0]]
 ///     .iter()
 ///     .map(|&p| PointPair::new(p.into(), truth * (nalgebra::Point3::from(p) * 4.0)))
 ///     .collect();
-/// let mut fit = SimilarityFit::identity();
-/// umeyama_into(&pairs, None, &mut fit);
-/// assert!((fit.scale - 4.0).abs() < 1e-14);
+/// assert!((umeyama(&pairs, None).scale - 4.0).abs() < 1e-14);
 /// ```
-pub fn umeyama_into(pairs: &[PointPair], weights: Option<&[f64]>, out: &mut SimilarityFit) {
-    umeyama_into_with(pairs, weights, Parallelism::Auto, out);
+pub fn umeyama(pairs: &[PointPair], weights: Option<&[f64]>) -> SimilarityFit {
+    umeyama_with(pairs, weights, Parallelism::Auto)
 }
 
-/// [`umeyama_into`] with an explicit [`Parallelism`] (the same bits for every
+/// [`umeyama`] with an explicit [`Parallelism`] (the same bits for every
 /// choice).
 ///
 /// ```
 /// use framereg_core::PointPair;
-/// use framereg_estimators::{parallel::Parallelism, umeyama::{umeyama_into_with, SimilarityFit}};
+/// use framereg_estimators::{kernels::umeyama_with, parallel::Parallelism};
 /// let pairs: Vec<PointPair> = (0..100)
 ///     .map(|i| {
 ///         let f = i as f64;
 ///         PointPair::from_arrays([f, f.sin(), f.cos()], [2.0 * f, 2.0 * f.sin(), 2.0 * f.cos()])
 ///     })
 ///     .collect();
-/// let mut fit = SimilarityFit::identity();
-/// umeyama_into_with(&pairs, None, Parallelism::Sequential, &mut fit);
+/// let fit = umeyama_with(&pairs, None, Parallelism::Sequential);
 /// assert!((fit.scale - 2.0).abs() < 1e-14);
 /// ```
-pub fn umeyama_into_with(
+pub fn umeyama_with(
     pairs: &[PointPair],
     weights: Option<&[f64]>,
     parallelism: Parallelism,
-    out: &mut SimilarityFit,
-) {
-    *out = fit_cross_moments(&accumulate_cross_moments_with(pairs, weights, parallelism));
+) -> SimilarityFit {
+    fit_cross_moments(&accumulate_cross_moments_with(pairs, weights, parallelism))
 }
 
 /// Assembles the fit: `c = tr(DS) / (W σ²_x)` (Eq. 42), `t = c_q − c R c_p`

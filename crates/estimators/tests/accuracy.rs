@@ -171,8 +171,7 @@ fn a_nearly_cubic_box_is_recovered_in_every_pose() {
         let truth = random_isometry(&mut rng, 500.0);
         let points: Vec<Point3> = corners.iter().map(|p| placement * p).collect();
         let pairs = pairs_through(&truth, 1.0, &points);
-        let mut fit = framereg_estimators::kabsch::RigidFit::identity();
-        framereg_estimators::kabsch::kabsch_into(&pairs, None, &mut fit);
+        let fit = framereg_estimators::kernels::kabsch(&pairs, None);
         let error = rotation_error(&fit.target_from_source, &truth);
         assert!(error < 1e-13, "trial {trial}: {error:e} rad");
         worst = worst.max(error);
@@ -192,20 +191,12 @@ fn uniform_weights_of_any_size_give_the_unweighted_fit() {
     let pairs = pairs_through(&truth, 1.0, &points);
     for weight in [1e-300, 1e-170, 1e-160, 1.0, 1e160, 1e300] {
         let weights = vec![weight; pairs.len()];
-        let mut rigid = framereg_estimators::kabsch::RigidFit::identity();
-        framereg_estimators::kabsch::kabsch_into(&pairs, Some(&weights), &mut rigid);
+        let rigid = framereg_estimators::kernels::kabsch(&pairs, Some(&weights));
         let error = rotation_error(&rigid.target_from_source, &truth);
-        assert!(
-            error < 1e-14,
-            "weight {weight:e}: kabsch_into {error:e} rad"
-        );
-        let mut similarity = framereg_estimators::umeyama::SimilarityFit::identity();
-        framereg_estimators::umeyama::umeyama_into(&pairs, Some(&weights), &mut similarity);
+        assert!(error < 1e-14, "weight {weight:e}: kabsch {error:e} rad");
+        let similarity = framereg_estimators::kernels::umeyama(&pairs, Some(&weights));
         let error = rotation_error(&similarity.target_from_source, &truth);
-        assert!(
-            error < 1e-14,
-            "weight {weight:e}: umeyama_into {error:e} rad"
-        );
+        assert!(error < 1e-14, "weight {weight:e}: umeyama {error:e} rad");
         assert!(
             (similarity.scale - 1.0).abs() < 1e-14,
             "weight {weight:e}: scale {}",

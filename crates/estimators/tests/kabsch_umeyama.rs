@@ -9,9 +9,9 @@ use framereg_core::{
     Degeneracy, Estimator, Field, Frame, Isometry3, Point3, PointPair, Problem, ReflectionCause,
     Registration, RegistrationError, Translation3, UnitQuaternion, Vector3, Warning,
 };
-use framereg_estimators::kabsch::{RigidFit, fit_moments, kabsch_into};
+use framereg_estimators::kabsch::{RigidFit, fit_moments, kabsch};
 use framereg_estimators::parallel::{Parallelism, accumulate_moments};
-use framereg_estimators::umeyama::{SimilarityFit, umeyama_into};
+use framereg_estimators::umeyama::{SimilarityFit, umeyama};
 use framereg_estimators::{Kabsch, Umeyama};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -485,8 +485,7 @@ fn hot_paths_match_the_estimators() {
             None => Problem::new(&pairs),
         };
         let full = Kabsch::new().estimate(&problem).unwrap();
-        let mut fit = RigidFit::identity();
-        kabsch_into(&pairs, w, &mut fit);
+        let fit = kabsch(&pairs, w);
         assert!(fit.is_finite());
         assert!(rotation_error(&fit.target_from_source, &full.target_from_source) < 1e-15);
         assert!(translation_error(&fit.target_from_source, &full.target_from_source) < 1e-10);
@@ -494,26 +493,19 @@ fn hot_paths_match_the_estimators() {
         assert!(rotation_error(&from_moments.target_from_source, &full.target_from_source) < 1e-15);
 
         let similarity = Umeyama::new().estimate(&problem).unwrap();
-        let mut fit = SimilarityFit::identity();
-        umeyama_into(&pairs, w, &mut fit);
+        let fit = umeyama(&pairs, w);
         assert!(fit.is_finite());
         assert!((fit.scale - similarity.scale).abs() < 1e-14);
         assert!(rotation_error(&fit.target_from_source, &similarity.target_from_source) < 1e-15);
     }
     // Unvalidated input does not panic; the result says it is not finite.
-    let mut fit = RigidFit::identity();
-    kabsch_into(&pairs[..0], None, &mut fit);
+    let fit = kabsch(&pairs[..0], None);
     assert!(!fit.is_finite());
     let mut broken = pairs.clone();
     broken[3].source.x = f64::NAN;
-    kabsch_into(&broken, None, &mut fit);
+    let fit = kabsch(&broken, None);
     assert!(!fit.is_finite());
-    let mut similarity = SimilarityFit::identity();
-    umeyama_into(
-        &[PointPair::from_arrays([1.0; 3], [2.0; 3]); 4],
-        None,
-        &mut similarity,
-    );
+    let similarity = umeyama(&[PointPair::from_arrays([1.0; 3], [2.0; 3]); 4], None);
     assert!(
         !similarity.is_finite(),
         "a source without spread has no scale"

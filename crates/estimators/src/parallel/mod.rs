@@ -7,7 +7,7 @@
 //! above [`PARALLEL_CROSSOVER`] pairs, on the rayon thread pool.
 //! [`accumulate_cross_moments`] gathers only what a fit needs (no scatter
 //! matrices), for the allocation-free kernels
-//! ([`kabsch_into`](crate::kabsch::kabsch_into) and friends).
+//! ([`kabsch`](crate::kernels::kabsch) and the other [`kernels`](crate::kernels)).
 //!
 //! # Reproducibility
 //! The pairs are cut into blocks of [`BLOCK`] pairs at fixed positions, each block is
@@ -217,7 +217,7 @@ impl CrossMoments {
     /// read).
     ///
     /// (`W H = W Σ w e dᵀ − (Σ w e)(Σ w d)ᵀ` would need no division, and made
-    /// the 32-pair `kabsch_into` about 1 % faster, but it squares the range of the
+    /// the 32-pair kernel about 1 % faster, but it squares the range of the
     /// weights: uniform weights of 1e-170, which validation accepts, made it
     /// underflow, and 1e160 overflow. Found by review; `H` is formed as before.)
     #[inline(always)]
@@ -289,7 +289,7 @@ fn one_pass<S: BlockSums>(
 /// them as one 32-byte and one 16-byte load, which a copy just written as 16- and
 /// 8-byte pieces cannot serve (a load that spans two stores waits for them to
 /// reach the cache), and every product of the loop waits on them (the copy made
-/// the 32-pair `kabsch_into` about 9 % slower and a 4-pair pass nearly twice as
+/// the 32-pair kernel about 9 % slower and a 4-pair pass nearly twice as
 /// slow: `BENCHMARKS.md`).
 struct Pass<'a> {
     references: &'a PointPair,
