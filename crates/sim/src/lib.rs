@@ -61,6 +61,7 @@ pub mod error;
 pub mod evaluate;
 pub mod files;
 pub mod ik;
+pub mod layout;
 pub mod paper;
 pub mod robots;
 pub mod sampling;

@@ -64,6 +64,7 @@ use crate::acquisition::cop::{BuiltPlate, CopPlate};
 use crate::acquisition::docking::SeatDocking;
 use crate::acquisition::mocap::MotionCapture;
 use crate::cell::SimulatedRobot;
+use crate::layout::{CellLayout, RobotPlacement, SeatCase, SiteRegion};
 use crate::error::SimError;
 use crate::robots::{iiwa14, ur10e};
 use crate::sampling::uniform;
@@ -186,12 +187,73 @@ pub fn plate() -> CopPlate {
     }
 }
 
-/// The paper's cell as built for one seed: both robots, the plate, the sites.
+impl CellLayout {
+    /// The paper's cell (see the module docs).
+    ///
+    /// ```
+    /// let layout = framereg_sim::layout::CellLayout::paper();
+    /// assert_eq!(layout.robots[1].id, "r2");
+    /// assert_eq!(layout.seat_cases[0].case, "short_hand");
+    /// ```
+    pub fn paper() -> Self {
+        let base = Vector3::from(BASE_IN_WORLD);
+        Self {
+            robots: vec![
+                RobotPlacement {
+                    id: "r1",
+                    arm: iiwa14(),
+                    budget: r1_budget(),
+                    world_from_robot: Isometry3::from_parts(
+                        base.into(),
+                        UnitQuaternion::identity(),
+                    ),
+                },
+                RobotPlacement {
+                    id: "r2",
+                    arm: ur10e(),
+                    budget: r2_budget(),
+                    world_from_robot: Isometry3::new(base, Vector3::z() * R2_YAW_DEG.to_radians()),
+                },
+            ],
+            seat_cases: vec![
+                SeatCase {
+                    case: "short_hand",
+                    seats: short_hand_seats().to_vec(),
+                },
+                SeatCase {
+                    case: "long_hand",
+                    seats: long_hand_seats().to_vec(),
+                },
+            ],
+            plate_in_world: Some(plate().world_from_sensor),
+            sites: SiteRegion {
+                count: SITE_COUNT,
+                x: [-300.0, 1300.0],
+                y: [-900.0, 900.0],
+                z: [SEAT_HEIGHT_MM, 400.0],
+                centre: [0.0; 3],
+                distance: SITE_DISTANCE_MM,
+            },
+            verification_seats: VERIFICATION_SEATS.to_vec(),
+            description: "The NIST two-arm cell (Marvel & Van Wyk): R1 a 7-DoF LBR iiwa 14 on \
+                          its nominal model, R2 a factory-calibrated 6-DoF UR10e; Short Hand, \
+                          Long Hand and CoP registrations; 32 evaluation sites measured by \
+                          motion capture; the six verification seats of Tables II-III."
+                .to_string(),
+        }
+    }
+}
+
+/// A hand-guided cell as built for one seed: the robots, the plate, the
+/// sites. The paper's by [`build`](Self::build), any [`CellLayout`] by
+/// [`build_layout`](Self::build_layout).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PaperCell {
     /// The seed.
     pub seed: u64,
-    /// R1 (iiwa) and R2 (UR10e), in that order.
+    /// The layout it was built from.
+    pub layout: CellLayout,
+    /// The robots in layout order (the paper's: R1 (iiwa), R2 (UR10e)).
     pub robots: Vec<SimulatedRobot>,
     /// The seat docking model.
     pub docking: SeatDocking,
@@ -223,29 +285,83 @@ impl PaperCell {
     /// # Errors
     /// As [`build`](Self::build).
     pub fn build_with(seed: u64, scales: ErrorScales) -> Result<Self, SimError> {
+        Self::build_layout(seed, scales, CellLayout::paper())
+    }
+
+    /// Builds the cell `layout` for `seed`, every robot error source scaled
+    /// by `scales`: draws the robots (in layout order), the plate and the
+    /// sites.
+    ///
+    /// ```
+    /// use framereg_sim::layout::CellLayout;
+    /// use framereg_sim::paper::PaperCell;
+    /// use framereg_sim::true_robot::ErrorScales;
+    /// let cell = PaperCell::build_layout(1, ErrorScales::ALL, CellLayout::paper())?;
+    /// assert_eq!(cell, PaperCell::build(1)?);
+    /// # Ok::<(), framereg_sim::SimError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`build`](Self::build).
+    pub fn build_layout(
+        seed: u64,
+        scales: ErrorScales,
+        layout: CellLayout,
+    ) -> Result<Self, SimError> {
         let mut robot_rng = rng(seed, stream::ROBOT);
-        let base = Vector3::from(BASE_IN_WORLD);
-        let r1 = SimulatedRobot::new(
-            "r1",
-            Isometry3::from_parts(base.into(), UnitQuaternion::identity()),
-            TrueRobot::sample(iiwa14(), &r1_budget(), scales, &mut robot_rng),
-        );
-        let r2 = SimulatedRobot::new(
-            "r2",
-            Isometry3::new(base, Vector3::z() * R2_YAW_DEG.to_radians()),
-            TrueRobot::sample(ur10e(), &r2_budget(), scales, &mut robot_rng),
-        );
-        let robots = vec![r1, r2];
-        let plate = plate().build(&mut rng(seed, stream::PLATE));
-        let site_targets = draw_sites(&robots, &mut rng(seed, stream::SITES))?;
+        let robots: Vec<SimulatedRobot> = layout
+            .robots
+            .iter()
+            .map(|p| {
+                SimulatedRobot::new(
+                    p.id,
+                    p.world_from_robot,
+                    TrueRobot::sample(p.arm.clone(), &p.budget, scales, &mut robot_rng),
+                )
+            })
+            .collect();
+        let mut plate_model = plate();
+        if let Some(world_from_sensor) = layout.plate_in_world {
+            plate_model.world_from_sensor = world_from_sensor;
+        }
+        let plate = plate_model.build(&mut rng(seed, stream::PLATE));
+        let site_targets = draw_sites(&robots, &layout.sites, &mut rng(seed, stream::SITES))?;
         Ok(Self {
             seed,
+            layout,
             robots,
             docking: docking(),
             plate,
             mocap: MotionCapture::PAPER,
             site_targets,
         })
+    }
+
+    /// The three presses on the plate, as robot `robot`'s `cop` case.
+    fn push_cop_case(
+        &self,
+        robot: &SimulatedRobot,
+        acquire: &mut ChaCha8Rng,
+        cases: &mut Vec<RegistrationCase>,
+    ) -> Result<(), SimError> {
+        let mut pairs = Vec::new();
+        for (i, [x, y]) in PLATE_PRESSES.iter().enumerate() {
+            let contact = self.plate.contact_in_world(*x, *y);
+            let guided = robot.guide_to(&robot.natural_tool_down_at(&contact))?;
+            let press = self.plate.press(*x, *y, acquire)?;
+            pairs.push(LabelledPair {
+                label: format!("press_{}", i + 1),
+                source: Point3::from(guided.reported_in_robot.translation.vector),
+                target: press.measured_point_in_world,
+            });
+        }
+        cases.push(RegistrationCase {
+            robot: robot.id.clone(),
+            case: "cop".to_string(),
+            acquisition: "force_plate_cop".to_string(),
+            pairs,
+        });
+        Ok(())
     }
 
     /// The scenario: every acquisition and measurement drawn.
@@ -264,12 +380,9 @@ impl PaperCell {
                 id: robot.id.clone(),
                 model: robot.robot.nominal.name.clone(),
                 world_from_robot: robot.world_from_robot,
-                budget: if k == 0 { r1_budget() } else { r2_budget() },
+                budget: self.layout.robots[k].budget.clone(),
             });
-            for (case, seats) in [
-                ("short_hand", short_hand_seats()),
-                ("long_hand", long_hand_seats()),
-            ] {
+            for SeatCase { case, seats } in &self.layout.seat_cases {
                 let mut pairs = Vec::new();
                 for (i, seat) in seats.iter().enumerate() {
                     let docked = robot.dock(
@@ -285,28 +398,14 @@ impl PaperCell {
                 }
                 cases.push(RegistrationCase {
                     robot: robot.id.clone(),
-                    case: case.to_string(),
+                    case: (*case).to_string(),
                     acquisition: "hand_guided_seat".to_string(),
                     pairs,
                 });
             }
-            let mut pairs = Vec::new();
-            for (i, [x, y]) in PLATE_PRESSES.iter().enumerate() {
-                let contact = self.plate.contact_in_world(*x, *y);
-                let guided = robot.guide_to(&robot.natural_tool_down_at(&contact))?;
-                let press = self.plate.press(*x, *y, &mut acquire)?;
-                pairs.push(LabelledPair {
-                    label: format!("press_{}", i + 1),
-                    source: Point3::from(guided.reported_in_robot.translation.vector),
-                    target: press.measured_point_in_world,
-                });
+            if self.layout.plate_in_world.is_some() {
+                self.push_cop_case(robot, &mut acquire, &mut cases)?;
             }
-            cases.push(RegistrationCase {
-                robot: robot.id.clone(),
-                case: "cop".to_string(),
-                acquisition: "force_plate_cop".to_string(),
-                pairs,
-            });
             let robot_from_world = robot.world_from_robot.inverse();
             for (i, target) in self.site_targets.iter().enumerate() {
                 let commanded = robot_from_world * target;
@@ -320,7 +419,7 @@ impl PaperCell {
                     measured_in_world: self.mocap.measure(&reached, &mut measure),
                 });
             }
-            for (i, seat) in VERIFICATION_SEATS.iter().enumerate() {
+            for (i, seat) in self.layout.verification_seats.iter().enumerate() {
                 let nominal = *Pose::from_xyz_rpy_deg(
                     [seat[0], seat[1], seat[2]],
                     [seat[3], seat[4], seat[5]],
@@ -337,11 +436,7 @@ impl PaperCell {
         }
         Ok(Scenario {
             name: "paper".to_string(),
-            description: "The NIST two-arm cell (Marvel & Van Wyk): R1 a 7-DoF LBR iiwa 14 on \
-                          its nominal model, R2 a factory-calibrated 6-DoF UR10e; Short Hand, \
-                          Long Hand and CoP registrations; 32 evaluation sites measured by \
-                          motion capture; the six verification seats of Tables II-III."
-                .to_string(),
+            description: self.layout.description.clone(),
             seed: self.seed,
             unit: "mm".to_string(),
             robots,
@@ -374,30 +469,33 @@ pub const SITE_REACH_MARGIN_MM: f64 = 30.0;
 /// Most candidate poses drawn for the sites.
 const MAX_SITE_DRAWS: usize = 20_000;
 
-fn draw_sites(robots: &[SimulatedRobot], rng: &mut ChaCha8Rng) -> Result<Vec<Isometry3>, SimError> {
-    let mut sites = Vec::with_capacity(SITE_COUNT);
+fn draw_sites(
+    robots: &[SimulatedRobot],
+    region: &SiteRegion,
+    rng: &mut ChaCha8Rng,
+) -> Result<Vec<Isometry3>, SimError> {
+    let mut sites = Vec::with_capacity(region.count);
     let mut tries = 0;
-    while sites.len() < SITE_COUNT {
+    while sites.len() < region.count {
         if tries == MAX_SITE_DRAWS {
             return Err(SimError::TooFewSites {
                 found: sites.len(),
-                wanted: SITE_COUNT,
+                wanted: region.count,
                 tries,
             });
         }
         tries += 1;
         let p = [
-            uniform(rng, -300.0, 1300.0),
-            uniform(rng, -900.0, 900.0),
-            uniform(rng, SEAT_HEIGHT_MM, 400.0),
+            uniform(rng, region.x[0], region.x[1]),
+            uniform(rng, region.y[0], region.y[1]),
+            uniform(rng, region.z[0], region.z[1]),
         ];
         let rpy = [
             180.0 + uniform(rng, -10.0, 10.0),
             uniform(rng, -10.0, 10.0),
             uniform(rng, -90.0, 90.0),
         ];
-        let distance = Vector3::from(p).norm();
-        if !(SITE_DISTANCE_MM[0]..=SITE_DISTANCE_MM[1]).contains(&distance) {
+        if !region.keeps(&Vector3::from(p)) {
             continue;
         }
         let target = *Pose::from_xyz_rpy_deg(p, rpy).as_isometry();
