@@ -13,8 +13,9 @@
 //! degrees, fixed X-Y-Z (`R = Rz(yaw) Ry(pitch) Rx(roll)`, framereg's
 //! `xyzrpy` convention). `source`, `commanded` and `reported` are in the robot
 //! base frame; `target`, `true`, `measured` and `nominal` in the world frame.
-//! Numbers are written with six decimals (a nanometre in mm), so the files are
-//! the same bytes on every platform even where the last bit of a sine differs.
+//! Numbers are written to a nanometre ([`decimals_for`]: six decimals in mm,
+//! nine in m), so the files are the same bytes on every platform even where
+//! the last bit of a sine differs.
 
 use std::fmt::Write as _;
 
@@ -25,8 +26,24 @@ use framereg_core::{Isometry3, Point3};
 
 use crate::scenario::Scenario;
 
-/// Decimals written for every number.
+/// Decimals written for every number of a millimetre scenario.
 pub const DECIMALS: usize = 6;
+/// Decimals written for every number of a metre scenario (the same nanometre).
+pub const DECIMALS_IN_METRES: usize = 9;
+
+/// The decimals written for a scenario in `unit`: a nanometre either way.
+///
+/// ```
+/// assert_eq!(framereg_sim::files::decimals_for("mm"), 6);
+/// assert_eq!(framereg_sim::files::decimals_for("m"), 9);
+/// ```
+pub fn decimals_for(unit: &str) -> usize {
+    if unit == "m" {
+        DECIMALS_IN_METRES
+    } else {
+        DECIMALS
+    }
+}
 
 /// The names of the files [`render`] produces, in order.
 pub const FILE_NAMES: [&str; 5] = [
@@ -37,8 +54,8 @@ pub const FILE_NAMES: [&str; 5] = [
     "metadata.json",
 ];
 
-fn number(value: f64) -> String {
-    let text = format!("{value:.DECIMALS$}");
+fn number(value: f64, decimals: usize) -> String {
+    let text = format!("{value:.decimals$}");
     // −0.000000 and 0.000000 are the same number: write one of them.
     if text
         .trim_start_matches('-')
@@ -51,24 +68,24 @@ fn number(value: f64) -> String {
     }
 }
 
-fn rounded(value: f64) -> Value {
+fn rounded(value: f64, decimals: usize) -> Value {
     // Round through the same text the CSV holds.
-    json!(number(value).parse::<f64>().unwrap_or(0.0))
+    json!(number(value, decimals).parse::<f64>().unwrap_or(0.0))
 }
 
 fn pose_values(pose: &Isometry3) -> Vec<f64> {
     Pose::from_isometry(*pose).to_values(PoseConvention::Xyzrpy)
 }
 
-fn push_point(line: &mut String, point: &Point3) {
+fn push_point(line: &mut String, point: &Point3, decimals: usize) {
     for c in point.iter() {
-        let _ = write!(line, ",{}", number(*c));
+        let _ = write!(line, ",{}", number(*c, decimals));
     }
 }
 
-fn push_pose(line: &mut String, pose: &Isometry3) {
+fn push_pose(line: &mut String, pose: &Isometry3, decimals: usize) {
     for v in pose_values(pose) {
-        let _ = write!(line, ",{}", number(v));
+        let _ = write!(line, ",{}", number(v, decimals));
     }
 }
 
@@ -79,16 +96,16 @@ fn pose_header(prefix: &str) -> String {
         .collect()
 }
 
-fn pose_json(pose: &Isometry3) -> Value {
+fn pose_json(pose: &Isometry3, d: usize) -> Value {
     let v = pose_values(pose);
     let m = pose.to_homogeneous();
     let matrix: Vec<Value> = (0..4)
         .flat_map(|r| (0..4).map(move |c| (r, c)))
-        .map(|(r, c)| rounded(m[(r, c)]))
+        .map(|(r, c)| rounded(m[(r, c)], d))
         .collect();
     json!({
-        "x": rounded(v[0]), "y": rounded(v[1]), "z": rounded(v[2]),
-        "roll_deg": rounded(v[3]), "pitch_deg": rounded(v[4]), "yaw_deg": rounded(v[5]),
+        "x": rounded(v[0], d), "y": rounded(v[1], d), "z": rounded(v[2], d),
+        "roll_deg": rounded(v[3], d), "pitch_deg": rounded(v[4], d), "yaw_deg": rounded(v[5], d),
         "matrix_row_major": matrix,
     })
 }
@@ -103,6 +120,7 @@ fn pose_json(pose: &Isometry3) -> Value {
 /// # Ok::<(), framereg_sim::SimError>(())
 /// ```
 pub fn render(scenario: &Scenario) -> Vec<(&'static str, String)> {
+    let d = decimals_for(&scenario.unit);
     let mut pairs = String::from(
         "robot,case,acquisition,label,source_x,source_y,source_z,target_x,target_y,target_z\n",
     );
@@ -112,8 +130,8 @@ pub fn render(scenario: &Scenario) -> Vec<(&'static str, String)> {
                 "{},{},{},{}",
                 case.robot, case.case, case.acquisition, pair.label
             );
-            push_point(&mut line, &pair.source);
-            push_point(&mut line, &pair.target);
+            push_point(&mut line, &pair.source, d);
+            push_point(&mut line, &pair.target, d);
             pairs.push_str(&line);
             pairs.push('\n');
         }
@@ -131,7 +149,7 @@ pub fn render(scenario: &Scenario) -> Vec<(&'static str, String)> {
             "{},{},{}",
             site.robot,
             site.index,
-            number(site.target_in_world.translation.vector.norm())
+            number(site.target_in_world.translation.vector.norm(), d)
         );
         for pose in [
             &site.target_in_world,
@@ -139,7 +157,7 @@ pub fn render(scenario: &Scenario) -> Vec<(&'static str, String)> {
             &site.true_in_world,
             &site.measured_in_world,
         ] {
-            push_pose(&mut line, pose);
+            push_pose(&mut line, pose, d);
         }
         sites.push_str(&line);
         sites.push('\n');
@@ -152,8 +170,8 @@ pub fn render(scenario: &Scenario) -> Vec<(&'static str, String)> {
     );
     for seat in &scenario.verification {
         let mut line = format!("{},{}", seat.robot, seat.index);
-        push_pose(&mut line, &seat.nominal_in_world);
-        push_pose(&mut line, &seat.reported_in_robot);
+        push_pose(&mut line, &seat.nominal_in_world, d);
+        push_pose(&mut line, &seat.reported_in_robot, d);
         verification.push_str(&line);
         verification.push('\n');
     }
@@ -163,7 +181,7 @@ pub fn render(scenario: &Scenario) -> Vec<(&'static str, String)> {
         "robots": scenario.robots.iter().map(|r| json!({
             "id": r.id,
             "model": r.model,
-            "world_from_robot": pose_json(&r.world_from_robot),
+            "world_from_robot": pose_json(&r.world_from_robot, d),
             "budget": {
                 "link_std_mm": r.budget.link_std_mm,
                 "twist_std_deg": r.budget.twist_std_deg,
@@ -176,7 +194,7 @@ pub fn render(scenario: &Scenario) -> Vec<(&'static str, String)> {
         })).collect::<Vec<_>>(),
     });
 
-    let metadata = json!({
+    let mut metadata = json!({
         "name": scenario.name,
         "description": scenario.description,
         "seed": scenario.seed,
@@ -192,6 +210,12 @@ pub fn render(scenario: &Scenario) -> Vec<(&'static str, String)> {
             scenario.name, scenario.seed, scenario.name
         ),
     });
+
+    if let Value::Object(entries) = &mut metadata {
+        for (key, value) in &scenario.extra_metadata {
+            entries.insert(key.clone(), value.clone());
+        }
+    }
 
     let pretty = |value: &Value| {
         let mut text = serde_json::to_string_pretty(value).unwrap_or_default();

@@ -57,10 +57,12 @@
 pub mod acquisition;
 pub mod arm;
 pub mod cell;
+pub mod cells;
 pub mod error;
 pub mod evaluate;
 pub mod files;
 pub mod ik;
+pub mod laser_tracker;
 pub mod layout;
 pub mod paper;
 pub mod robots;

@@ -64,8 +64,8 @@ use crate::acquisition::cop::{BuiltPlate, CopPlate};
 use crate::acquisition::docking::SeatDocking;
 use crate::acquisition::mocap::MotionCapture;
 use crate::cell::SimulatedRobot;
-use crate::layout::{CellLayout, RobotPlacement, SeatCase, SiteRegion};
 use crate::error::SimError;
+use crate::layout::{CellLayout, RobotPlacement, SeatCase, SiteRegion};
 use crate::robots::{iiwa14, ur10e};
 use crate::sampling::uniform;
 use crate::scenario::{
@@ -443,6 +443,7 @@ impl PaperCell {
             cases,
             sites,
             verification,
+            extra_metadata: serde_json::Map::new(),
         })
     }
 }
@@ -469,7 +470,7 @@ pub const SITE_REACH_MARGIN_MM: f64 = 30.0;
 /// Most candidate poses drawn for the sites.
 const MAX_SITE_DRAWS: usize = 20_000;
 
-fn draw_sites(
+pub(crate) fn draw_sites(
     robots: &[SimulatedRobot],
     region: &SiteRegion,
     rng: &mut ChaCha8Rng,

@@ -18,7 +18,8 @@
 //! - the **verification seats** ([`VerificationRecord`], Tables II–III): a
 //!   seat's nominal world pose and the pose the robot reports once seated.
 //!
-//! Lengths are in [`Scenario::unit`] (millimetres).
+//! Lengths are in [`Scenario::unit`] (millimetres, or metres for
+//! `laser-tracker-m`).
 
 use serde::{Deserialize, Serialize};
 
@@ -45,6 +46,11 @@ pub struct Scenario {
     pub sites: Vec<SiteRecord>,
     /// The verification seats, per robot.
     pub verification: Vec<VerificationRecord>,
+    /// What else the scenario's `metadata.json` says about it (the
+    /// `planar-floor` scenario's `"planar"` entry, the laser tracker's
+    /// `"reference"`); empty for most.
+    #[serde(default)]
+    pub extra_metadata: serde_json::Map<String, serde_json::Value>,
 }
 
 /// A robot of the cell and its truth.

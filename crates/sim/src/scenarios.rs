@@ -1,6 +1,8 @@
 //! The scenarios by name, for the command line and the data sets.
 
+use crate::cells;
 use crate::error::SimError;
+use crate::laser_tracker;
 use crate::paper;
 use crate::scenario::Scenario;
 use crate::variants;
@@ -17,7 +19,7 @@ pub struct ScenarioInfo {
 }
 
 /// Every scenario.
-pub const SCENARIOS: [ScenarioInfo; 4] = [
+pub const SCENARIOS: [ScenarioInfo; 7] = [
     ScenarioInfo {
         name: "paper",
         default_seed: paper::DEFAULT_SEED,
@@ -40,6 +42,24 @@ pub const SCENARIOS: [ScenarioInfo; 4] = [
         default_seed: paper::DEFAULT_SEED,
         summary: "the paper cell with a grid of sites 100 mm apart instead of 32 random ones",
     },
+    ScenarioInfo {
+        name: "second-cell",
+        default_seed: paper::DEFAULT_SEED,
+        summary: "a second two-arm cell: bases at (450, 450) mm, R2 turned -120 deg, \
+                  triangles along world X and Y, the plate and seats elsewhere",
+    },
+    ScenarioInfo {
+        name: "planar-floor",
+        default_seed: paper::DEFAULT_SEED,
+        summary: "a floor-mounted UR10e and eight floor markers at one height \
+                  (planar registration; z up)",
+    },
+    ScenarioInfo {
+        name: "laser-tracker-m",
+        default_seed: paper::DEFAULT_SEED,
+        summary: "a robot-calibration cell in metres: both arms, 60 stations and 32 sites \
+                  measured by a laser tracker (AT960 class)",
+    },
 ];
 
 /// Generates the scenario `name` for `seed`.
@@ -60,6 +80,9 @@ pub fn generate(name: &str, seed: u64) -> Result<Scenario, SimError> {
         "many-points" => variants::many_points(seed),
         "outliers" => variants::outliers(seed),
         "dense-grid" => variants::dense_grid(seed),
+        "second-cell" => cells::second_cell(seed),
+        "planar-floor" => cells::planar_floor(seed),
+        "laser-tracker-m" => laser_tracker::laser_tracker_m(seed),
         _ => Err(SimError::UnknownScenario {
             name: name.to_string(),
             known: SCENARIOS

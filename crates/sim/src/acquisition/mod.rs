@@ -10,6 +10,7 @@
 //! | [`stream::PoseStream`] | latency (s), rate (Hz), stale-sample probability | the age of the sample a reader gets |
 //! | [`cop::CopPlate`] | plate pose, thickness and its tolerance (mm), press force (N), sensor noise (N, N·mm) | the contact point framereg-acquire's solver finds |
 //! | [`mocap::MotionCapture`] | accuracy (mm, degrees) | a measured pose |
+//! | [`tracker::LaserTracker`] | point MPE (mm + mm per m of range), orientation MPE (degrees) | a measured pose, its error growing with range |
 //! | [`spiral::SpiralSearch`] | target radius, spiral pitch, start uncertainty (mm) | where the search stops |
 
 pub mod cop;
@@ -18,3 +19,4 @@ pub mod mocap;
 pub mod pendant;
 pub mod spiral;
 pub mod stream;
+pub mod tracker;
