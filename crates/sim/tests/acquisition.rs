@@ -229,3 +229,29 @@ fn bad_parameters_are_refused_by_name() {
     assert!(CopPlate::new(Isometry3::identity(), 12.0, 0.0, -20.0, 0.0, 0.0).is_err());
     assert!(SpiralSearch::new(3.0, 1.0, 10.0, 5.0).is_err());
 }
+
+#[test]
+fn laser_tracker_errors_are_half_the_mpe_and_grow_with_range() {
+    use framereg_sim::acquisition::tracker::LaserTracker;
+    let tracker = LaserTracker::AT960;
+    let mut rng = ChaCha8Rng::seed_from_u64(15);
+    let rms_at = |range_mm: f64, rng: &mut ChaCha8Rng| {
+        let truth = Isometry3::new(
+            Vector3::new(range_mm, 0.0, 0.0),
+            Vector3::new(3.1, 0.0, 0.0),
+        );
+        let squared: Vec<f64> = (0..N)
+            .map(|_| {
+                (tracker.measure(&truth, rng).translation.vector - truth.translation.vector)
+                    .norm_squared()
+            })
+            .collect();
+        mean(&squared).sqrt()
+    };
+    // At 2 m: MPE 0.027 mm, typical (RMS) 0.0135 mm; at 10 m: 0.0375 mm.
+    let near = rms_at(2000.0, &mut rng);
+    let far = rms_at(10_000.0, &mut rng);
+    assert!((near - 0.0135).abs() < 0.0135 * 0.02, "{near}");
+    assert!((far - 0.0375).abs() < 0.0375 * 0.02, "{far}");
+    assert!(LaserTracker::new(-0.015, 0.006, 0.01).is_err());
+}

@@ -41,6 +41,24 @@ fn regenerating_every_committed_scenario_gives_the_same_bytes() {
 }
 
 #[test]
+fn every_scenario_has_a_committed_data_set_and_every_data_set_a_scenario() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../datasets");
+    let mut committed: Vec<String> = std::fs::read_dir(&root)
+        .unwrap()
+        .map(|e| e.unwrap())
+        .filter(|e| e.path().is_dir())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    committed.sort();
+    let mut names: Vec<String> = SCENARIOS.iter().map(|s| s.name.to_string()).collect();
+    names.sort();
+    assert_eq!(committed, names);
+    for name in ["second-cell", "planar-floor", "laser-tracker-m"] {
+        assert!(names.iter().any(|n| n == name), "{name}");
+    }
+}
+
+#[test]
 fn the_files_hold_every_record_and_only_finite_numbers() {
     let scenario = generate("paper", 5).unwrap();
     let files = render(&scenario);
