@@ -11,6 +11,37 @@ fn list_names_every_scenario() {
     let out = framereg(&["simulate", "--list"]);
     assert_success(&out);
     assert!(stdout(&out).starts_with("paper "), "{}", stdout(&out));
+    for name in ["second-cell", "planar-floor", "laser-tracker-m"] {
+        assert!(
+            stdout(&out)
+                .lines()
+                .any(|l| l.starts_with(&format!("{name} "))),
+            "{name}: {}",
+            stdout(&out)
+        );
+    }
+}
+
+#[test]
+fn writes_the_laser_tracker_cell_in_metres_as_committed() {
+    let scratch = Scratch::new("cli_simulate", "tracker");
+    let dir = scratch.path("laser-tracker-m");
+    let out = framereg(&[
+        "simulate",
+        "--scenario",
+        "laser-tracker-m",
+        "-o",
+        dir.to_str().unwrap(),
+    ]);
+    assert_success(&out);
+    let metadata = fs::read_to_string(dir.join("metadata.json")).unwrap();
+    assert!(metadata.contains("\"unit\": \"m\""), "{metadata}");
+    let committed =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("datasets/laser-tracker-m");
+    assert_eq!(
+        fs::read_to_string(dir.join("pairs.csv")).unwrap(),
+        fs::read_to_string(committed.join("pairs.csv")).unwrap()
+    );
 }
 
 #[test]

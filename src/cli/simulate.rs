@@ -17,7 +17,8 @@ datasets/ layout: pairs.csv (registration point pairs per robot and case), sites
 (evaluation sites: target, commanded, true and measured poses), verification.csv \
 (the verification seats), truth.json (each robot's true world_from_robot and error \
 budget) and metadata.json (seed, unit, frames, the regeneration command). Lengths \
-in mm, angles in degrees.
+in the scenario's unit (mm; m for laser-tracker-m, as metadata.json says), angles in \
+degrees.
 
 The write is all-or-nothing: the files go to a temporary directory beside DIR, \
 which then replaces DIR. An existing DIR is replaced only if it holds nothing but \
@@ -27,7 +28,8 @@ const AFTER_HELP: &str = "\
 Examples:
   framereg simulate --list
   framereg simulate --scenario paper -o datasets/paper
-  framereg simulate --scenario paper --seed 7 -o /tmp/paper-7";
+  framereg simulate --scenario paper --seed 7 -o /tmp/paper-7
+  framereg simulate --scenario laser-tracker-m -o datasets/laser-tracker-m";
 
 /// Arguments of `framereg simulate`.
 #[derive(Debug, Args)]
