@@ -26,13 +26,16 @@
 //! | [`true_robot`] | the robot as built: link and twist errors, joint zero offsets, gravity compliance, encoder resolution, repeatability; each switchable and scalable |
 //! | [`acquisition`] | one error model per way of getting points: seat docking, pendant transcription, controller pose stream, force-plate centre of pressure, motion capture, laser spiral search |
 //! | [`sampling`] | the seeded draws they share |
+//! | [`layout`] | a cell's layout: robots and their placement, seat cases, plate, site region, verification seats |
 //! | [`paper`], [`variants`], [`scenarios`] | the paper's cell, the scenarios built on it, and every scenario by name |
+//! | [`cells`], [`laser_tracker`] | the other cells: `second-cell`, `planar-floor`, and `laser-tracker-m` in metres |
 //! | [`scenario`], [`files`] | a scenario as plain data, and as the CSV/JSON files of `datasets/` |
 //! | [`evaluate`] | the paper's metric: command each site through a registration and measure |
 //! | [`cell`] | a robot placed in the world: command, hand-guide, dock |
 //!
 //! ## Frames and units
-//! Millimetres, radians in the API, degrees in files and reports; transforms
+//! Millimetres (the `laser-tracker-m` scenario is converted to metres as its
+//! last step), radians in the API, degrees in files and reports; transforms
 //! are named `b_from_a` as everywhere in framereg. Every robot reports and
 //! accepts poses in its base frame `R`; the truth is `world_from_robot`
 //! (`H(N←R)`).
