@@ -3,7 +3,10 @@
 //! [`PaperCell::build_layout`]:
 //!
 //! - [`second_cell`] (`second-cell`): a second table, so that a study can check
-//!   a method on more than one cell. Both robots stand at
+//!   a method on more than one cell. At the same seed its robots as built are
+//!   the paper's (the robots' draw stream depends only on the seed and the
+//!   budgets), so the two cells differ in layout alone; another seed draws
+//!   other robots. Both robots stand at
 //!   [`SECOND_CELL_BASE_IN_WORLD`] = (450, 450, 0) mm (R1 aligned with the
 //!   world, R2 turned [`SECOND_CELL_R2_YAW_DEG`] = −120° about Z); the Short
 //!   Hand and Long Hand triangles keep their right angle (p1) at the world

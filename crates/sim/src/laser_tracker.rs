@@ -8,8 +8,8 @@
 //!   tracker, R2 (the UR10e, the paper's R2 budget) turned 135°.
 //! - **Reference.** [`LaserTracker::AT960`]: a point is good to ±(15 µm +
 //!   6 µm/m) MPE, the 6-DoF probe to ±0.01°, typical errors half that (see
-//!   [`crate::acquisition::tracker`]); at these 2.3–3.1 m ranges a point's
-//!   typical error is 15–17 µm RMS.
+//!   [`crate::acquisition::tracker`]); at these 1.7–3.1 m ranges a point's
+//!   typical error is 13–17 µm RMS.
 //! - **Stations.** As in a robot calibration, a `tracker_stations` case per
 //!   robot of [`STATION_COUNT`] = 60 commanded poses (tool down, roll and pitch
 //!   within ±10°, yaw within ±90°) spread over a 1.6 m × 1.6 m × 0.7 m volume
