@@ -1,44 +1,34 @@
-//! The built-in demonstration data set behind `framereg demo`.
+//! The built-in demonstration data set behind `framereg demo`: the `paper`
+//! scenario of the digital-twin work cell ([`framereg_sim`]), generated in
+//! process from a seed, so that no files are read.
 //!
-//! A small, deterministic copy of the NIST paper's set-up (Marvel & Van Wyk), made
-//! in code from a seed — no files are read:
+//! The cell is the NIST paper's (Marvel & Van Wyk): its robot R2, a 6-DoF arm
+//! whose base is rotated 45° about the world Z axis, has true kinematics that
+//! differ from the nominal model the controller plans with (link, joint-zero,
+//! compliance and encoder errors, [`ErrorBudget`](framereg_sim::true_robot::ErrorBudget)), so the error of
+//! a registration grows away from its points as on the real robot, not as white
+//! noise around an exact transform.
 //!
-//! - **The robot**: the paper's R2, its base rotated 45° about the world Z axis
-//!   and shifted in X and Y. Here `world_from_robot` is a rotation of 45° about Z
-//!   and a translation of ([`ROBOT_BASE_IN_WORLD`]) = (600, 150, 0) mm
-//!   ([`DemoDataSet::world_from_robot`]).
-//! - **Registration seats** (the paper's "Short Hand" case): three seats at known
-//!   world positions laid out as an isosceles right triangle with 150 mm legs
-//!   ([`SHORT_HAND_SEATS`]: the right angle at (450, −75, 10), one leg along world
-//!   +X, the other along +Y). The robot is hand-guided into each seat and reports
-//!   where its tool is; the tool docks off-centre by an isotropic Gaussian error
-//!   of [`DOCKING_NOISE_MM`] per axis (≈ 0.5 mm RMS in 3-D).
-//!   Pair: source = the robot-reported position, target = the seat's nominal
-//!   world position.
-//! - **Extra seats**: the six collared seats of the paper's Table II
-//!   ([`TABLE_II_SEATS`]), docked with the same error. They give the least-squares
-//!   methods a wider spread of registration points.
-//! - **Verification points**: [`VERIFICATION_POINTS`] world points spread over the
-//!   work volume at distances from 264 to 1223 mm from the world origin (the range
-//!   of the paper's 32 evaluation poses), evenly spaced in distance, at random
-//!   azimuth (−60° to 60°) and height. The robot reports each position exactly;
-//!   a motion-capture system measures it in the world frame with an isotropic
-//!   Gaussian error of [`MEASUREMENT_NOISE_MM`] per axis. Pair: source = robot
-//!   report, target = measured world position. They are never used to register.
-//!
-//! Randomness comes from a SplitMix64 generator (Steele, Lea & Flood 2014) seeded
-//! with the seed, and Gaussian draws from the Box–Muller transform, so the data set
-//! is the same bits on every platform for a given seed.
+//! - **Registration seats**: the paper's hand-guided "Short Hand" triangle
+//!   (150 mm legs), and its "Long Hand" triangle (300 mm legs). Pair: source =
+//!   the position the robot reports once docked, target = the seat's world
+//!   position.
+//! - **Evaluation sites**: the paper's 32 random world poses reachable by both
+//!   arms. Pair: source = the position commanded in the robot frame, target =
+//!   where the tool really went, as the motion capture measured it
+//!   ([`DemoDataSet::verification`]). They are never used to register.
 //!
 //! [`compare`] registers with every estimator of the registry on two cases — the
-//! three seats alone, and the three seats plus the six Table II seats — and scores
-//! each against the truth and on the verification points.
+//! Short Hand seats alone, and both triangles together — and scores each against
+//! the truth and at the evaluation sites. The whole study of the paper (its four
+//! cases on both robots, Table I, the KS tests) is the evaluation harness's job.
 //!
 //! ```
 //! use framereg::demo::{DemoDataSet, DEFAULT_SEED};
-//! let data = DemoDataSet::generate(DEFAULT_SEED);
-//! assert_eq!(data.seats.len(), 3);
-//! assert_eq!(data, DemoDataSet::generate(DEFAULT_SEED));
+//! let data = DemoDataSet::generate(DEFAULT_SEED)?;
+//! assert_eq!((data.seats.len(), data.extra_seats.len(), data.verification.len()), (3, 3, 32));
+//! assert_eq!(data, DemoDataSet::generate(DEFAULT_SEED)?);
+//! # Ok::<(), framereg_sim::SimError>(())
 //! ```
 
 use std::time::{Duration, Instant};
@@ -46,150 +36,88 @@ use std::time::{Duration, Instant};
 use serde::{Deserialize, Serialize};
 
 use framereg_core::metrics::{rotation_error, translation_error};
-use framereg_core::{Isometry3, Point3, PointPair, Problem, Vector3};
+use framereg_core::{Isometry3, Point3, PointPair, Problem};
 use framereg_estimators::registry;
+use framereg_sim::SimError;
+use framereg_sim::scenario::Scenario;
 
-/// The seed `framereg demo` uses unless told otherwise.
-pub const DEFAULT_SEED: u64 = 20_240_601;
-/// Where the robot base sits in the world frame, mm (the rotation is 45° about Z).
-pub const ROBOT_BASE_IN_WORLD: [f64; 3] = [600.0, 150.0, 0.0];
-/// The base's rotation about the world Z axis, degrees (the paper's R2).
-pub const ROBOT_BASE_YAW_DEG: f64 = 45.0;
-/// The three "Short Hand" seats in the world frame, mm: p1 at the right angle,
-/// p2 150 mm along +X, p3 150 mm along +Y.
-pub const SHORT_HAND_SEATS: [[f64; 3]; 3] = [
-    [450.0, -75.0, 10.0],
-    [600.0, -75.0, 10.0],
-    [450.0, 75.0, 10.0],
-];
-/// The six seats of the paper's Table II in the world frame, mm.
-pub const TABLE_II_SEATS: [[f64; 3]; 6] = [
-    [50.0, -400.0, 10.0],
-    [575.0, -525.0, 10.0],
-    [1175.0, -400.0, 10.0],
-    [1175.0, 425.0, 10.0],
-    [575.0, 550.0, 10.0],
-    [50.0, 425.0, 10.0],
-];
-/// Standard deviation per axis of the seat docking error, mm.
-pub const DOCKING_NOISE_MM: f64 = 0.3;
-/// Standard deviation per axis of the motion-capture measurement error, mm.
-pub const MEASUREMENT_NOISE_MM: f64 = 0.3;
-/// Number of verification points.
-pub const VERIFICATION_POINTS: usize = 8;
-/// Distance of the nearest verification point from the world origin, mm.
-pub const VERIFICATION_MIN_DISTANCE_MM: f64 = 264.0;
-/// Distance of the farthest verification point from the world origin, mm.
-pub const VERIFICATION_MAX_DISTANCE_MM: f64 = 1223.0;
+/// The seed `framereg demo` uses unless told otherwise (the committed
+/// `datasets/paper` seed).
+pub const DEFAULT_SEED: u64 = framereg_sim::paper::DEFAULT_SEED;
 
-/// SplitMix64 (Steele, Lea & Flood 2014): tiny, fast, and fully determined by its
-/// seed, which is all a demo data set needs.
-#[derive(Debug, Clone)]
-struct SplitMix64(u64);
-
-impl SplitMix64 {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in [0, 1) with 53 random bits.
-    fn uniform(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
-
-    /// Uniform in [low, high).
-    fn between(&mut self, low: f64, high: f64) -> f64 {
-        low + (high - low) * self.uniform()
-    }
-
-    /// Standard normal (Box–Muller; one of the pair is used).
-    fn gaussian(&mut self) -> f64 {
-        let u1 = 1.0 - self.uniform(); // (0, 1]
-        let u2 = self.uniform();
-        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-    }
-
-    /// An isotropic Gaussian 3-vector with standard deviation `sigma` per axis.
-    fn gaussian_vector(&mut self, sigma: f64) -> Vector3 {
-        Vector3::new(self.gaussian(), self.gaussian(), self.gaussian()) * sigma
-    }
-}
+/// The robot of the paper's cell the demo registers: R2, the 6-DoF arm.
+pub const ROBOT: &str = "r2";
 
 /// The demonstration data set: the true transform and the measured point pairs.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct DemoDataSet {
     /// The seed it was generated from.
     pub seed: u64,
+    /// The robot's id in the scenario (`"r2"`).
+    pub robot: String,
     /// The truth: the robot base in the world frame (`H(N←R)`).
     pub world_from_robot: Isometry3,
-    /// The three "Short Hand" seats: source = robot report, target = nominal
-    /// world position (in [`SHORT_HAND_SEATS`] order: p1, p2, p3).
+    /// The three "Short Hand" seats: source = robot report, target = world
+    /// position (p1, p2, p3).
     pub seats: Vec<PointPair>,
-    /// The six Table II seats, paired the same way.
+    /// The three "Long Hand" seats, paired the same way.
     pub extra_seats: Vec<PointPair>,
-    /// Held-out verification points: source = robot report, target = measured
-    /// world position (nearest first).
+    /// The evaluation sites: source = the position commanded in the robot frame,
+    /// target = the measured world position of where the tool went.
     pub verification: Vec<PointPair>,
 }
 
 impl DemoDataSet {
-    /// The true `world_from_robot`: 45° about Z, then (600, 150, 0) mm.
+    /// Generates the data set from the `paper` scenario for `seed` (same seed,
+    /// same bits).
     ///
-    /// ```
-    /// let truth = framereg::demo::DemoDataSet::true_world_from_robot();
-    /// let x_axis = truth.rotation * framereg::core::Vector3::x();
-    /// assert!((x_axis.y - x_axis.x).abs() < 1e-15); // 45 degrees
-    /// ```
-    pub fn true_world_from_robot() -> Isometry3 {
-        Isometry3::new(
-            Vector3::from(ROBOT_BASE_IN_WORLD),
-            Vector3::z() * ROBOT_BASE_YAW_DEG.to_radians(),
-        )
-    }
-
-    /// Generates the data set for `seed` (same seed, same bits).
+    /// # Errors
+    /// [`SimError`] when the scenario cannot be generated for this seed (a drawn
+    /// site the arms cannot reach, say).
     ///
     /// ```
     /// use framereg::demo::DemoDataSet;
-    /// let data = DemoDataSet::generate(7);
+    /// let data = DemoDataSet::generate(7)?;
     /// for pair in &data.verification {
     ///     let distance = pair.target.coords.norm();
     ///     assert!(distance > 260.0 && distance < 1230.0);
     /// }
+    /// # Ok::<(), framereg_sim::SimError>(())
     /// ```
-    pub fn generate(seed: u64) -> Self {
-        let mut rng = SplitMix64(seed);
-        let world_from_robot = Self::true_world_from_robot();
-        let robot_from_world = world_from_robot.inverse();
-        let mut dock = |seat: &[f64; 3]| {
-            let nominal = Point3::from(*seat);
-            let docked = nominal + rng.gaussian_vector(DOCKING_NOISE_MM);
-            PointPair::new(robot_from_world * docked, nominal)
+    pub fn generate(seed: u64) -> Result<Self, SimError> {
+        let scenario = framereg_sim::paper::scenario(seed)?;
+        Ok(Self::from_scenario(&scenario, ROBOT))
+    }
+
+    /// The data set of `robot` in a paper-like `scenario` (its `short_hand` and
+    /// `long_hand` cases and its sites).
+    ///
+    /// # Panics
+    /// When the scenario lacks the robot or those cases (the `paper` scenario has
+    /// both robots and all cases).
+    pub fn from_scenario(scenario: &Scenario, robot: &str) -> Self {
+        let record = scenario.robot(robot).expect("the scenario has the robot");
+        let case = |name: &str| {
+            scenario
+                .case(robot, name)
+                .expect("the scenario has the case")
+                .point_pairs()
         };
-        let seats: Vec<PointPair> = SHORT_HAND_SEATS.iter().map(&mut dock).collect();
-        let extra_seats: Vec<PointPair> = TABLE_II_SEATS.iter().map(&mut dock).collect();
-        let step = (VERIFICATION_MAX_DISTANCE_MM - VERIFICATION_MIN_DISTANCE_MM)
-            / (VERIFICATION_POINTS - 1) as f64;
-        let verification = (0..VERIFICATION_POINTS)
-            .map(|k| {
-                let distance = VERIFICATION_MIN_DISTANCE_MM + step * k as f64;
-                let azimuth = rng.between(-60.0, 60.0).to_radians();
-                let height = distance * rng.between(0.05, 0.4);
-                let radius = (distance * distance - height * height).sqrt();
-                let truth = Point3::new(radius * azimuth.cos(), radius * azimuth.sin(), height);
-                let measured = truth + rng.gaussian_vector(MEASUREMENT_NOISE_MM);
-                PointPair::new(robot_from_world * truth, measured)
+        let verification = scenario
+            .sites_of(robot)
+            .map(|site| {
+                PointPair::new(
+                    Point3::from(site.commanded_in_robot.translation.vector),
+                    Point3::from(site.measured_in_world.translation.vector),
+                )
             })
             .collect();
         Self {
-            seed,
-            world_from_robot,
-            seats,
-            extra_seats,
+            seed: scenario.seed,
+            robot: robot.to_string(),
+            world_from_robot: record.world_from_robot,
+            seats: case("short_hand"),
+            extra_seats: case("long_hand"),
             verification,
         }
     }
@@ -206,9 +134,10 @@ impl DemoDataSet {
                 pairs: self.seats.clone(),
             },
             DemoCase {
-                name: "short-hand+table-ii".to_string(),
-                description: "the three seats, then the six Table II seats; the three-point \
-                              method uses only the first three pairs, least squares all nine"
+                name: "short-hand+long-hand".to_string(),
+                description: "the Short Hand seats, then the three Long Hand seats (300 mm \
+                              legs); the three-point method uses only the first three pairs, \
+                              least squares all six"
                     .to_string(),
                 pairs: all,
             },
@@ -323,15 +252,16 @@ impl Default for TimingBudget {
 }
 
 /// Registers every estimator of the registry (with default parameters) on every
-/// case of `data` and scores each result against the truth and the verification
-/// points. A method that needs more pairs than a case has is skipped for it; a
+/// case of `data` and scores each result against the truth and at the evaluation
+/// sites. A method that needs more pairs than a case has is skipped for it; a
 /// method that fails keeps its error message.
 ///
 /// ```
 /// use framereg::demo::{compare, DemoDataSet, TimingBudget};
-/// let data = DemoDataSet::generate(1);
+/// let data = DemoDataSet::generate(1)?;
 /// let rows = compare(&data, TimingBudget { max_calls: 1, ..TimingBudget::default() });
 /// assert!(rows.iter().any(|row| row.method == "kabsch"));
+/// # Ok::<(), framereg::sim::SimError>(())
 /// ```
 pub fn compare(data: &DemoDataSet, timing: TimingBudget) -> Vec<DemoRow> {
     let mut rows = Vec::new();
@@ -436,54 +366,53 @@ mod tests {
 
     #[test]
     fn generator_is_deterministic_and_seed_dependent() {
-        assert_eq!(DemoDataSet::generate(3), DemoDataSet::generate(3));
-        assert_ne!(DemoDataSet::generate(3), DemoDataSet::generate(4));
+        let data = DemoDataSet::generate(DEFAULT_SEED).unwrap();
+        assert_eq!(data, DemoDataSet::generate(DEFAULT_SEED).unwrap());
+        assert_ne!(
+            data.seats,
+            DemoDataSet::generate(DEFAULT_SEED + 1).unwrap().seats
+        );
     }
 
     #[test]
-    fn seats_form_the_short_hand_triangle() {
-        let data = DemoDataSet::generate(DEFAULT_SEED);
-        let [p1, p2, p3] = [0, 1, 2].map(|i| data.seats[i].target);
-        assert_eq!((p2 - p1).norm(), 150.0);
-        assert_eq!((p3 - p1).norm(), 150.0);
-        assert_eq!((p2 - p1).dot(&(p3 - p1)), 0.0);
-    }
-
-    #[test]
-    fn robot_reports_match_the_truth_within_the_noise() {
-        let data = DemoDataSet::generate(DEFAULT_SEED);
-        for pair in data
-            .seats
-            .iter()
-            .chain(&data.extra_seats)
-            .chain(&data.verification)
-        {
-            let error = (data.world_from_robot * pair.source - pair.target).norm();
-            assert!(
-                error < 6.0 * DOCKING_NOISE_MM.max(MEASUREMENT_NOISE_MM),
-                "{error}"
-            );
+    fn seats_form_the_hand_guided_triangles() {
+        let data = DemoDataSet::generate(DEFAULT_SEED).unwrap();
+        for (seats, leg) in [(&data.seats, 150.0), (&data.extra_seats, 300.0)] {
+            let [p1, p2, p3] = [0, 1, 2].map(|i| seats[i].target);
+            assert!(((p2 - p1).norm() - leg).abs() < 1e-9);
+            assert!(((p3 - p1).norm() - leg).abs() < 1e-9);
+            assert!((p2 - p1).dot(&(p3 - p1)).abs() < 1e-6);
         }
     }
 
     #[test]
-    fn verification_points_span_the_work_volume() {
-        let data = DemoDataSet::generate(DEFAULT_SEED);
-        let distances: Vec<f64> = data
-            .verification
+    fn robot_reports_carry_the_robots_error_not_white_noise() {
+        // Through the truth, the reports land within the arm's error budget of
+        // the world positions (R2: a few millimetres), and not exactly.
+        let data = DemoDataSet::generate(DEFAULT_SEED).unwrap();
+        let errors: Vec<f64> = data
+            .seats
             .iter()
-            .map(|pair| (data.world_from_robot * pair.source).coords.norm())
+            .chain(&data.extra_seats)
+            .chain(&data.verification)
+            .map(|pair| (data.world_from_robot * pair.source - pair.target).norm())
             .collect();
-        assert!((distances[0] - VERIFICATION_MIN_DISTANCE_MM).abs() < 1e-9);
-        assert!((distances[VERIFICATION_POINTS - 1] - VERIFICATION_MAX_DISTANCE_MM).abs() < 1e-9);
+        assert!(errors.iter().all(|&e| e < 15.0), "{errors:?}");
+        assert!(errors.iter().any(|&e| e > 0.5), "{errors:?}");
     }
 
     #[test]
-    fn gaussian_has_unit_variance() {
-        let mut rng = SplitMix64(11);
-        let draws: Vec<f64> = (0..20_000).map(|_| rng.gaussian()).collect();
-        let summary = ErrorSummary::of(&draws);
-        assert!(summary.mean.abs() < 0.03, "{}", summary.mean);
-        assert!((summary.std - 1.0).abs() < 0.03, "{}", summary.std);
+    fn verification_sites_span_the_papers_range() {
+        let data = DemoDataSet::generate(DEFAULT_SEED).unwrap();
+        let distances: Vec<f64> = data
+            .verification
+            .iter()
+            .map(|pair| pair.target.coords.norm())
+            .collect();
+        assert_eq!(distances.len(), 32);
+        assert!(distances.iter().all(|&d| (250.0..1250.0).contains(&d)));
+        let spread = distances.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+            - distances.iter().copied().fold(f64::INFINITY, f64::min);
+        assert!(spread > 500.0, "{distances:?}");
     }
 }

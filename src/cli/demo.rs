@@ -4,11 +4,7 @@
 use clap::Args;
 use serde::Serialize;
 
-use framereg::demo::{
-    DEFAULT_SEED, DOCKING_NOISE_MM, DemoDataSet, DemoRow, MEASUREMENT_NOISE_MM,
-    ROBOT_BASE_IN_WORLD, ROBOT_BASE_YAW_DEG, TimingBudget, VERIFICATION_MAX_DISTANCE_MM,
-    VERIFICATION_MIN_DISTANCE_MM, compare,
-};
+use framereg::demo::{DEFAULT_SEED, DemoDataSet, DemoRow, TimingBudget, compare};
 
 use super::error::CliError;
 use super::output::{print, to_json, warn};
@@ -16,24 +12,25 @@ use super::registration_file::RigidTransform;
 use super::report::{Table, fixed};
 
 pub const LONG_ABOUT: &str = "\
-Register a built-in simulated work cell with every estimator and compare them.
+Register the built-in digital twin of the NIST paper's work cell with every \
+estimator and compare them.
 
-The cell copies the NIST paper's robot R2: its base is rotated 45 degrees about \
-the world Z axis and shifted to (600, 150, 0) mm. Three seats at known world \
-positions form the paper's \"Short Hand\" isosceles right triangle with 150 mm \
-legs; the robot docks into each with a Gaussian error of 0.3 mm per axis and \
-reports where it is. The six seats of the paper's Table II are docked the same \
-way. Eight held-out verification points, 264 to 1223 mm from the world origin, \
-are reported by the robot and measured by a motion-capture system (0.3 mm per \
-axis).
+The cell is the `paper` scenario of framereg-sim (as `framereg simulate \
+--scenario paper` writes it): the paper's robot R2, a 6-DoF arm whose base is \
+rotated 45 degrees about the world Z axis, with true kinematics that differ from \
+the nominal model its controller plans with, so the error of a registration \
+grows away from its points as on a real robot. The robot is hand-guided into \
+the paper's \"Short Hand\" (150 mm legs) and \"Long Hand\" (300 mm legs) seat \
+triangles and reports where it is. It is then commanded to the paper's 32 \
+evaluation sites, and a motion-capture system measures where the tool went.
 
-Every estimator runs on two cases: the three seats alone (the paper's method), \
-and the three seats plus the six Table II seats (the three-point method uses only \
-the first three pairs; least-squares methods use all nine and gain from the \
-wider spread). For each it prints the error of the estimated transform against \
-the truth (translation mm, rotation degrees), the distance between mapped robot \
-reports and measured world positions at the verification points (mean, sample \
-standard deviation, max, mm), and the median time per estimate.
+Every estimator runs on two cases: the Short Hand seats alone (the paper's \
+method), and both triangles (the three-point method uses only the first three \
+pairs; least-squares methods use all six and gain from the wider spread). For \
+each it prints the error of the estimated transform against the truth \
+(translation mm, rotation degrees), the distance between the registered \
+commands and the measured positions at the sites (mean, sample standard \
+deviation, max, mm), and the median time per estimate.
 
 The data set is generated in code from --seed (same seed, same data); only the \
 times vary between runs.";
@@ -80,9 +77,15 @@ struct DemoJson {
 /// Runs `framereg demo`.
 ///
 /// # Errors
-/// Only a failure to write standard output.
+/// A seed for which the scenario cannot be generated, or a failure to write
+/// standard output.
 pub fn run(args: &DemoArgs) -> Result<(), CliError> {
-    let data = DemoDataSet::generate(args.seed);
+    let data = DemoDataSet::generate(args.seed).map_err(|error| {
+        CliError::Failed(format!(
+            "cannot generate the paper scenario for seed {}: {error}",
+            args.seed
+        ))
+    })?;
     let rows = compare(&data, TimingBudget::default());
     let cases = data.cases();
     if args.json {
@@ -101,18 +104,26 @@ pub fn run(args: &DemoArgs) -> Result<(), CliError> {
         };
         return print(&to_json(&json)?);
     }
-    let [x, y, z] = ROBOT_BASE_IN_WORLD;
+    let truth = &data.world_from_robot;
+    let [x, y, z] = [0, 1, 2].map(|k| truth.translation.vector[k]);
+    let yaw = truth.rotation.euler_angles().2.to_degrees();
+    let distances: Vec<f64> = data
+        .verification
+        .iter()
+        .map(|pair| pair.target.coords.norm())
+        .collect();
+    let nearest = distances.iter().copied().fold(f64::INFINITY, f64::min);
+    let farthest = distances.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let mut out = format!(
-        "framereg demo (seed {}): a simulated work cell after the NIST paper's robot R2\n\
-         truth: world_from_robot = {ROBOT_BASE_YAW_DEG} deg about Z, then ({x}, {y}, {z}) mm\n\
-         noise: seat docking {DOCKING_NOISE_MM} mm and motion capture {MEASUREMENT_NOISE_MM} \
-         mm per axis (Gaussian)\n\
-         {} verification points, {:.0} to {:.0} mm from the world origin, never used to \
-         register\n\ncases:\n",
+        "framereg demo (seed {}): the digital twin of the NIST paper's cell, robot {}\n\
+         truth: world_from_robot = {yaw:.3} deg about Z (yaw), then ({x:.3}, {y:.3}, {z:.3}) mm\n\
+         errors: the arm's own kinematics (link, joint-zero, compliance, encoder), seat \
+         docking, motion capture\n\
+         {} evaluation sites, {nearest:.0} to {farthest:.0} mm from the world origin, never \
+         used to register\n\ncases:\n",
         data.seed,
+        data.robot.to_uppercase(),
         data.verification.len(),
-        VERIFICATION_MIN_DISTANCE_MM,
-        VERIFICATION_MAX_DISTANCE_MM,
     );
     for case in &cases {
         out.push_str(&format!(
