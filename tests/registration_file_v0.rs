@@ -52,6 +52,36 @@ fn bits(value: &Value) -> Vec<u64> {
     }
 }
 
+/// Every number in `a` within `relative` of the one at the same place in `b`
+/// (the same shape, the same non-numbers).
+fn assert_close_numbers(a: &Value, b: &Value, relative: f64, what: &str) {
+    match (a, b) {
+        (Value::Number(x), Value::Number(y)) => {
+            let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+            assert!(
+                (x - y).abs() <= relative * x.abs().max(y.abs()).max(f64::MIN_POSITIVE),
+                "{what}: {x} against {y}"
+            );
+        }
+        (Value::Array(x), Value::Array(y)) => {
+            assert_eq!(x.len(), y.len(), "{what}");
+            x.iter()
+                .zip(y)
+                .for_each(|(x, y)| assert_close_numbers(x, y, relative, what));
+        }
+        (Value::Object(x), Value::Object(y)) => {
+            assert_eq!(
+                x.keys().collect::<Vec<_>>(),
+                y.keys().collect::<Vec<_>>(),
+                "{what}"
+            );
+            x.iter()
+                .for_each(|(key, x)| assert_close_numbers(x, &y[key], relative, what));
+        }
+        _ => assert_eq!(a, b, "{what}"),
+    }
+}
+
 fn transform_bits(value: &Value) -> Vec<u64> {
     let mut all = bits(&value["target_from_source"]["rotation"]);
     all.extend(bits(&value["target_from_source"]["translation"]));
@@ -163,7 +193,7 @@ fn convert_maps_through_version_zero_files_as_before() {
 }
 
 #[test]
-fn averaging_version_zero_files_gives_the_same_bits_as_before() {
+fn averaging_version_zero_files_gives_the_same_results_as_before() {
     let scratch = Scratch::new("registration-v0", "average");
     for (inputs, method, before) in [
         (
@@ -194,8 +224,34 @@ fn averaging_version_zero_files_gives_the_same_bits_as_before() {
         assert_eq!(new["schema"], "framereg-registration");
         assert_eq!(new["version"], 1);
         assert_eq!(new["unit"], Value::Null);
-        assert_eq!(transform_bits(&new), transform_bits(&old), "{method}");
-        assert_eq!(new["spread"], old["spread"], "{method}");
+        if method == "chordal" {
+            // Since the chordal mean's speed work (issue 12) each rotation is
+            // built from its quaternion as stored, its weight divided by |q|²,
+            // instead of renormalising first: the mean rotation moves by
+            // rounding only (the bound is tested in framereg-fusion,
+            // `the_mean_is_the_renormalised_mean_to_rounding`), the translation
+            // and scale keep their bits, and the spread's angles move by a few
+            // ulp (a vectorised atan2 within 4 ulp of the C library's).
+            let (new_bits, old_bits) = (transform_bits(&new), transform_bits(&old));
+            assert_eq!(
+                new_bits[9..],
+                old_bits[9..],
+                "{method}: translation and scale"
+            );
+            for (a, b) in new_bits[..9].iter().zip(&old_bits[..9]) {
+                let (a, b) = (f64::from_bits(*a), f64::from_bits(*b));
+                assert!((a - b).abs() <= 1e-14, "{method}: rotation {a} against {b}");
+            }
+        } else {
+            assert_eq!(transform_bits(&new), transform_bits(&old), "{method}");
+        }
+        // Every method's spread is taken the same way since that work: the
+        // angles within a few ulp, the translations to the bit.
+        assert_close_numbers(&new["spread"], &old["spread"], 1e-12, method);
+        assert_eq!(
+            new["spread"]["max_translation"], old["spread"]["max_translation"],
+            "{method}"
+        );
         match old.get("covariance") {
             Some(covariance) => assert_eq!(bits(&new["covariance"]), bits(covariance)),
             None => assert!(new.get("covariance").is_none()),

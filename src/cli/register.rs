@@ -225,10 +225,6 @@ fn diagnostics_json(
             "termination".to_string(),
             serde_json::json!(iteration.map(|report| report.detail.as_str())),
         );
-        object.insert(
-            "termination_kind".to_string(),
-            serde_json::json!(registration.termination()),
-        );
         object.insert("extra".to_string(), serde_json::json!(extra));
     }
     Ok(value)
