@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::diagnostics::INCONSISTENCY_WARNING;
 use crate::math::Point3;
+use crate::pair::PointPair;
 use crate::problem::Problem;
 use crate::select::upper_median_in_place;
 
@@ -289,6 +290,35 @@ impl<'a> Comparisons<'a> {
     }
 }
 
+/// Copies the next pairs `indices` yields (as many as `index` holds) into
+/// `columns` by coordinate (source x, y, z, target x, y, z) and their indices into
+/// `index`; returns how many were copied.
+fn gather_columns<const N: usize>(
+    pairs: &[PointPair],
+    indices: &mut impl Iterator<Item = usize>,
+    index: &mut [usize; N],
+    columns: &mut [[f64; N]; 6],
+) -> usize {
+    let mut count = 0;
+    for i in indices.take(N) {
+        let pair = &pairs[i];
+        index[count] = i;
+        let coordinates = [
+            pair.source.x,
+            pair.source.y,
+            pair.source.z,
+            pair.target.x,
+            pair.target.y,
+            pair.target.z,
+        ];
+        for (column, value) in columns.iter_mut().zip(coordinates) {
+            column[count] = value;
+        }
+        count += 1;
+    }
+    count
+}
+
 /// The worst disagreement over every pair `i < j` of positive weight, for at most
 /// [`ALL_PAIRS_LIMIT`] pairs: the same pair, distances and difference as the
 /// visit of [`Comparisons::for_each`] finds (the first largest difference in its
@@ -301,24 +331,8 @@ fn worst_of_all_pairs(problem: &Problem<'_>, divisor: f64) -> Option<DistanceDis
     let pairs = problem.pairs();
     let mut index = [0usize; ALL_PAIRS_LIMIT];
     let mut columns = [[0.0f64; ALL_PAIRS_LIMIT]; 6];
-    let mut count = 0;
-    for (i, pair) in pairs.iter().enumerate() {
-        if problem.weight(i) > 0.0 && count < ALL_PAIRS_LIMIT {
-            index[count] = i;
-            let coordinates = [
-                pair.source.x,
-                pair.source.y,
-                pair.source.z,
-                pair.target.x,
-                pair.target.y,
-                pair.target.z,
-            ];
-            for (column, value) in columns.iter_mut().zip(coordinates) {
-                column[count] = value;
-            }
-            count += 1;
-        }
-    }
+    let mut counted = (0..pairs.len()).filter(|&i| problem.weight(i) > 0.0);
+    let count = gather_columns(pairs, &mut counted, &mut index, &mut columns);
     let rigid = divisor == 1.0;
     let [sx, sy, sz, tx, ty, tz] = &columns;
     let mut row = [0.0f64; ALL_PAIRS_LIMIT];
@@ -403,23 +417,7 @@ fn worst_about_anchors(
     let mut best: Option<(usize, usize, f64)> = None;
     let mut counted = (0..pairs.len()).filter(|&i| problem.weight(i) > 0.0);
     loop {
-        let mut len = 0;
-        for i in counted.by_ref().take(BLOCK) {
-            let pair = &pairs[i];
-            index[len] = i;
-            let coordinates = [
-                pair.source.x,
-                pair.source.y,
-                pair.source.z,
-                pair.target.x,
-                pair.target.y,
-                pair.target.z,
-            ];
-            for (column, value) in columns.iter_mut().zip(coordinates) {
-                column[len] = value;
-            }
-            len += 1;
-        }
+        let len = gather_columns(pairs, &mut counted, &mut index, &mut columns);
         if len == 0 {
             break;
         }

@@ -39,6 +39,23 @@ pub(crate) fn require_at_least(
     }
 }
 
+/// `Err(InvalidParameter)` naming `parameter` when the solver `name` estimates a
+/// scale: the robust methods here (`method`) fit rigid motions.
+pub(crate) fn require_rigid(
+    parameter: &str,
+    name: &str,
+    estimates_scale: bool,
+    method: &str,
+) -> Result<(), RegistrationError> {
+    if estimates_scale {
+        return Err(RegistrationError::invalid_parameter(
+            parameter,
+            format!("`{name}` estimates a scale; {method} here is rigid"),
+        ));
+    }
+    Ok(())
+}
+
 /// The pairs (and, when weighted, their weights) selected by `mask`, in input
 /// order.
 pub(crate) fn subset(

@@ -49,7 +49,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::solver::{PreparedPairs, WeightedSolver};
 
-use super::common::{base_weight, require_at_least, require_positive};
+use super::common::{base_weight, require_at_least, require_positive, require_rigid};
 use crate::kabsch::fit_moments;
 use crate::parallel::{Parallelism, accumulate_moments_with};
 
@@ -260,12 +260,7 @@ impl Gnc {
         mut self,
         solver: Arc<dyn WeightedSolver>,
     ) -> Result<Self, RegistrationError> {
-        if solver.estimates_scale() {
-            return Err(RegistrationError::invalid_parameter(
-                "solver",
-                format!("`{}` estimates a scale; gnc here is rigid", solver.name()),
-            ));
-        }
+        require_rigid("solver", solver.name(), solver.estimates_scale(), "gnc")?;
         self.solver = solver;
         Ok(self)
     }

@@ -44,7 +44,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::solver::{PreparedPairs, WeightedSolver};
 
-use super::common::{base_weight, motion, require_at_least, require_positive};
+use super::common::{base_weight, motion, require_at_least, require_positive, require_rigid};
 use super::kernels::Kernel;
 use super::scoring::CompactModel;
 use crate::kabsch::fit_moments;
@@ -290,12 +290,7 @@ impl Irls {
         mut self,
         solver: Arc<dyn WeightedSolver>,
     ) -> Result<Self, RegistrationError> {
-        if solver.estimates_scale() {
-            return Err(RegistrationError::invalid_parameter(
-                "solver",
-                format!("`{}` estimates a scale; irls here is rigid", solver.name()),
-            ));
-        }
+        require_rigid("solver", solver.name(), solver.estimates_scale(), "irls")?;
         self.solver = solver;
         Ok(self)
     }

@@ -67,7 +67,7 @@ use framereg_core::{
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::common::{base_weight, require_at_least, require_positive, subset};
+use super::common::{base_weight, require_at_least, require_positive, require_rigid, subset};
 use super::sampler::{Xoshiro256StarStar, sample_triple, triple_from_rank, triples};
 use super::scoring::{CompactModel, MsacScore, Role, Scorer};
 use crate::parallel::Parallelism;
@@ -382,15 +382,7 @@ impl Ransac {
         mut self,
         solver: Arc<dyn MinimalSolver>,
     ) -> Result<Self, RegistrationError> {
-        if solver.estimates_scale() {
-            return Err(RegistrationError::invalid_parameter(
-                "minimal",
-                format!(
-                    "`{}` estimates a scale; RANSAC here is rigid",
-                    solver.name()
-                ),
-            ));
-        }
+        require_rigid("minimal", solver.name(), solver.estimates_scale(), "RANSAC")?;
         self.minimal = solver;
         Ok(self)
     }
@@ -432,15 +424,7 @@ impl Ransac {
         mut self,
         solver: Arc<dyn WeightedSolver>,
     ) -> Result<Self, RegistrationError> {
-        if solver.estimates_scale() {
-            return Err(RegistrationError::invalid_parameter(
-                "refit",
-                format!(
-                    "`{}` estimates a scale; RANSAC here is rigid",
-                    solver.name()
-                ),
-            ));
-        }
+        require_rigid("refit", solver.name(), solver.estimates_scale(), "RANSAC")?;
         self.refit = solver;
         Ok(self)
     }
