@@ -15,7 +15,7 @@
 //!    `Degenerate` on collinear points;
 //! 7. the same problem and seed give bit-identical output;
 //! 8. the method runs from several threads at once as `&dyn Estimator`;
-//! 9. the cheap [`Estimator::fit`](crate::Estimator::fit) and `estimate` agree to
+//! 9. the cheap [`Estimator::fit`] and `estimate` agree to
 //!    the bit (transform, scale, mask, weights, method report), and `fit` gives
 //!    the same typed input errors.
 //!
