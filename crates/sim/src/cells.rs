@@ -30,8 +30,10 @@ use serde_json::json;
 
 use crate::error::SimError;
 use crate::layout::{CellLayout, RobotPlacement, SeatCase, SiteRegion};
-use crate::paper::{PaperCell, SEAT_HEIGHT_MM, SITE_COUNT, SITE_DISTANCE_MM, r1_budget, r2_budget};
-use crate::robots::{iiwa14, ur10e};
+use crate::paper::{
+    PaperCell, SEAT_HEIGHT_MM, SITE_COUNT, SITE_DISTANCE_MM, paper_arms, r2_budget,
+};
+use crate::robots::ur10e;
 use crate::scenario::Scenario;
 use crate::true_robot::ErrorScales;
 
@@ -71,28 +73,11 @@ impl CellLayout {
     /// assert_ne!(layout, framereg_sim::layout::CellLayout::paper());
     /// ```
     pub fn second_cell() -> Self {
-        let base = Vector3::from(SECOND_CELL_BASE_IN_WORLD);
         Self {
-            robots: vec![
-                RobotPlacement {
-                    id: "r1",
-                    arm: iiwa14(),
-                    budget: r1_budget(),
-                    world_from_robot: Isometry3::from_parts(
-                        base.into(),
-                        UnitQuaternion::identity(),
-                    ),
-                },
-                RobotPlacement {
-                    id: "r2",
-                    arm: ur10e(),
-                    budget: r2_budget(),
-                    world_from_robot: Isometry3::new(
-                        base,
-                        Vector3::z() * SECOND_CELL_R2_YAW_DEG.to_radians(),
-                    ),
-                },
-            ],
+            robots: paper_arms(
+                Vector3::from(SECOND_CELL_BASE_IN_WORLD),
+                SECOND_CELL_R2_YAW_DEG,
+            ),
             seat_cases: vec![
                 SeatCase {
                     case: "short_hand",

@@ -187,6 +187,26 @@ pub fn plate() -> CopPlate {
     }
 }
 
+/// The paper's two arms on one base position: R1 (the 7-DoF iiwa) aligned with
+/// the world, R2 (the 6-DoF UR10e) turned `r2_yaw_deg` about world Z, each with
+/// its error budget.
+pub(crate) fn paper_arms(base: Vector3, r2_yaw_deg: f64) -> Vec<RobotPlacement> {
+    vec![
+        RobotPlacement {
+            id: "r1",
+            arm: iiwa14(),
+            budget: r1_budget(),
+            world_from_robot: Isometry3::from_parts(base.into(), UnitQuaternion::identity()),
+        },
+        RobotPlacement {
+            id: "r2",
+            arm: ur10e(),
+            budget: r2_budget(),
+            world_from_robot: Isometry3::new(base, Vector3::z() * r2_yaw_deg.to_radians()),
+        },
+    ]
+}
+
 impl CellLayout {
     /// The paper's cell (see the module docs).
     ///
@@ -196,25 +216,8 @@ impl CellLayout {
     /// assert_eq!(layout.seat_cases[0].case, "short_hand");
     /// ```
     pub fn paper() -> Self {
-        let base = Vector3::from(BASE_IN_WORLD);
         Self {
-            robots: vec![
-                RobotPlacement {
-                    id: "r1",
-                    arm: iiwa14(),
-                    budget: r1_budget(),
-                    world_from_robot: Isometry3::from_parts(
-                        base.into(),
-                        UnitQuaternion::identity(),
-                    ),
-                },
-                RobotPlacement {
-                    id: "r2",
-                    arm: ur10e(),
-                    budget: r2_budget(),
-                    world_from_robot: Isometry3::new(base, Vector3::z() * R2_YAW_DEG.to_radians()),
-                },
-            ],
+            robots: paper_arms(Vector3::from(BASE_IN_WORLD), R2_YAW_DEG),
             seat_cases: vec![
                 SeatCase {
                     case: "short_hand",

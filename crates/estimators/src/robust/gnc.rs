@@ -241,8 +241,8 @@ impl Gnc {
         })
     }
 
-    /// The same method with another weighted solver for its iterations (and,
-    /// for GNC, the final refit on the inliers); it must be rigid. The start is
+    /// The same method with another weighted solver for its iterations and the
+    /// final refit on the inliers; it must be rigid. The start is
     /// the least-squares Kabsch fit of every pair either way.
     ///
     /// # Errors
