@@ -8,7 +8,7 @@
 //! past it with least-squares estimators over any number of points.
 //!
 //! This crate is the facade: it re-exports the workspace crates by topic, holds
-//! the built-in [`demo`] data set, and ships the `framereg` command-line tool.
+//! and ships the `framereg` command-line tool.
 //!
 //! | module | what |
 //! |---|---|
@@ -16,7 +16,8 @@
 //! | [`pose`] | poses in the robot vendors' conventions (`xyzrpy`, `ur`, `kuka`, `fanuc`, `abb`, `matrix`) |
 //! | [`stats`] | summaries, correlation, the two-sample Kolmogorov–Smirnov test (`framereg-bench`) |
 //! | [`metrics`] | rotation and translation errors between transforms, residuals |
-//! | [`demo`] | the seeded demonstration data set behind `framereg demo` |
+//! | [`bench`] | the evaluation harness behind `framereg evaluate` and `framereg demo` (the paper's test method over any methods), and the statistics (`framereg-bench`) |
+//! | [`sim`] | the digital twin of the paper's work cell and its scenarios (`framereg-sim`) |
 //! | [`acquire`] | point pairs from force/torque contacts, repeated readings, pose streams, pendant transcriptions (`framereg-acquire`) |
 //! | [`fuse`] | SE(3) averaging of registrations, local registrations, error-field models (`framereg-fusion`) |
 //! | [`core`], [`estimators`] | the underlying crates, whole |
@@ -58,12 +59,11 @@
 //! `--help` with examples.
 
 pub use framereg_acquire as acquire;
+pub use framereg_bench as bench;
 pub use framereg_core as core;
 pub use framereg_estimators as estimators;
 pub use framereg_fusion as fuse;
 pub use framereg_sim as sim;
-
-pub mod demo;
 
 /// Estimating a registration: the data, the trait, the result, the errors and
 /// the estimators.

@@ -9,6 +9,7 @@ pub mod cop;
 pub mod csv_input;
 pub mod demo;
 pub mod error;
+pub mod evaluate;
 pub mod json_input;
 pub mod ks;
 pub mod local;
@@ -19,6 +20,7 @@ pub mod register;
 pub mod registration_file;
 pub mod report;
 pub mod simulate;
+pub mod study_text;
 pub mod userframe;
 
 use std::process::ExitCode;
@@ -93,7 +95,7 @@ pub enum Command {
     /// Two-sample Kolmogorov-Smirnov test on one column of two CSV files.
     #[command(long_about = ks::LONG_ABOUT)]
     Ks(ks::KsArgs),
-    /// Register a built-in simulated work cell with every estimator and compare.
+    /// Reproduce the NIST paper on the built-in digital twin, beside the project's methods.
     #[command(long_about = demo::LONG_ABOUT)]
     Demo(demo::DemoArgs),
     /// Point pairs from two pose streams (TUM or KITTI), matched by time or line.
@@ -114,6 +116,9 @@ pub enum Command {
     /// Write a simulated work-cell scenario (framereg-sim) as CSV and JSON files.
     #[command(long_about = simulate::LONG_ABOUT)]
     Simulate(simulate::SimulateArgs),
+    /// Evaluate registration methods by the paper's test method on a scenario.
+    #[command(long_about = evaluate::LONG_ABOUT)]
+    Evaluate(evaluate::EvaluateArgs),
 }
 
 /// Runs the subcommand.
@@ -134,6 +139,7 @@ pub fn run(cli: &Cli) -> Result<(), CliError> {
         Command::Average(args) => average::run(args),
         Command::Local(args) => local::run(args),
         Command::Simulate(args) => simulate::run(args),
+        Command::Evaluate(args) => evaluate::run(args),
     }
 }
 
@@ -177,6 +183,7 @@ fn name(command: &Command) -> &'static str {
         Command::Average(_) => "average",
         Command::Local(_) => "local",
         Command::Simulate(_) => "simulate",
+        Command::Evaluate(_) => "evaluate",
     }
 }
 

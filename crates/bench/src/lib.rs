@@ -39,6 +39,8 @@
 //!   and `framereg-core`'s `testkit`; turn it off (`default-features = false`)
 //!   for the statistics alone, as the `framereg` facade does.
 
+#[cfg(feature = "evaluation")]
+pub mod evaluation;
 pub mod ratio_timer;
 #[cfg(feature = "scenario")]
 pub mod scenario;

@@ -82,6 +82,17 @@ pub enum SimError {
         /// The known names, comma-separated.
         known: String,
     },
+    /// A data-set file (`datasets/NAME/…`) that cannot be read back: the file,
+    /// the 1-based line (0 for the file as a whole) and what is wrong.
+    #[error("{file}, line {line}: {message}")]
+    DataSet {
+        /// The file's path.
+        file: String,
+        /// The 1-based line, 0 for the whole file.
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
     /// The scenario generator could not find enough sites reachable by every arm.
     #[error("found only {found} of {wanted} evaluation sites after {tries} draws")]
     TooFewSites {

@@ -67,6 +67,7 @@ pub mod files;
 pub mod ik;
 pub mod laser_tracker;
 pub mod layout;
+pub mod load;
 pub mod paper;
 pub mod robots;
 pub mod sampling;
