@@ -8,6 +8,7 @@
 //!
 //! | module | what | used by |
 //! |---|---|---|
+//! | [`evaluation`] | the evaluation harness: the paper's test method (register, command each robot to each site through the registration, measure) over any set of methods configured by name, its statistics, and its report folder | `framereg evaluate`, `framereg demo`, `benches/paper_study.rs` |
 //! | [`ratio_timer`] | [`RatioTimer`](ratio_timer::RatioTimer): two pieces of code timed in interleaved rounds, so that a ratio comes from one run on one machine | `benches/robust.rs` |
 //! | [`scenario`] | seeded synthetic problems: a noisy cube, a cube with a fraction of gross outliers (shuffled or leading), a work cell whose robot errs with reach, registrations scattered about one transform | `benches/`, the robust-estimator tests, `examples/robust_outliers.rs` |
 //! | [`stats`] | summaries (both standard deviations), percentiles, Pearson and Spearman correlation, the two-sample Kolmogorov–Smirnov test and its exact and asymptotic null distributions, each agreeing with the SciPy / NumPy function its docs name | `framereg ks`, the facade's `framereg::stats` |
@@ -36,8 +37,12 @@
 //!
 //! ## Crate features
 //! - `scenario` (default): the seeded scenario generators. It pulls in `rand`
-//!   and `framereg-core`'s `testkit`; turn it off (`default-features = false`)
-//!   for the statistics alone, as the `framereg` facade does.
+//!   and `framereg-core`'s `testkit`.
+//! - `evaluation` (default): the evaluation harness. It pulls in the
+//!   estimators, the fusion methods, the digital twin (`framereg-sim`), rayon,
+//!   TOML and plotters (SVG only, no system fonts).
+//!
+//! Turn both off (`default-features = false`) for the statistics alone.
 
 #[cfg(feature = "evaluation")]
 pub mod evaluation;
