@@ -20,8 +20,10 @@
 //! `pose_R = H(N←R)⁻¹ · pose_N` (the [`Mapping`] trait).
 //!
 //! ## Units
-//! Lengths are in the caller's unit (the paper, the data sets and the reports use
+//! Lengths are in the caller's unit (the paper and its data sets use
 //! millimetres); nothing here assumes one, and every degeneracy test is unit-free.
+//! A data set may declare its unit ([`LengthUnit`]); undeclared, reports say
+//! "input units".
 //! Angles are radians in the API and degrees in files and reports (pose files say
 //! which per convention: the UR rotation vector is in radians, as the controller
 //! writes it).
@@ -88,10 +90,12 @@ pub mod problem;
 pub mod reflection;
 pub mod registration;
 pub mod registration_file;
+pub mod residual_stats;
 pub mod select;
 #[cfg(feature = "testkit")]
 pub mod testkit;
 pub mod triangle;
+pub mod unit;
 
 pub use consistency::{CulpritSearch, DistanceDisagreement, RigidConsistency};
 pub use diagnostics::{Diagnostics, PrefitPolicy, ScaleModel, Warning};
@@ -112,7 +116,9 @@ pub use problem::{DEFAULT_SEED, Problem};
 pub use reflection::{ReflectionCause, ReflectionReport};
 pub use registration::Registration;
 pub use registration_file::{RegistrationFile, RegistrationFileError, RigidTransform};
+pub use residual_stats::ResidualStats;
 pub use triangle::TriangleGeometry;
+pub use unit::{LengthUnit, UNDECLARED, unit_label};
 
 /// Compile-time check that the public data types can cross threads.
 const _: () = {

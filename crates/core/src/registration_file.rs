@@ -513,6 +513,21 @@ impl RegistrationFile {
         self
     }
 
+    /// The declared unit as a [`LengthUnit`]: `Ok(None)` when undeclared, an
+    /// error for a unit framereg does not know.
+    ///
+    /// ```
+    /// use framereg_core::{Isometry3, LengthUnit, RegistrationFile};
+    /// let file = RegistrationFile::new(&Isometry3::identity(), 1.0).with_unit("m");
+    /// assert_eq!(file.length_unit(), Ok(Some(LengthUnit::Metre)));
+    /// ```
+    ///
+    /// # Errors
+    /// A `unit` that is not `mm`, `m`, `um`, `in` or one of their names.
+    pub fn length_unit(&self) -> Result<Option<crate::LengthUnit>, crate::unit::UnknownUnit> {
+        self.unit.as_deref().map(str::parse).transpose()
+    }
+
     /// The same file with a 6×6 covariance of `ξ = [ω; ν]` (left perturbation in
     /// the target frame), row by row.
     #[must_use]
