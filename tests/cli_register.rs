@@ -221,7 +221,7 @@ fn register_report_lists_residuals_only_for_small_sets() {
     assert!(stdout(&output).contains("25 pairs: residuals are listed in the JSON"));
     let small = scratch.write("small.csv", &csv(&pairs[..20]));
     let report = stdout(&framereg(&["register", p(&small)]));
-    assert!(report.contains("residual mm"), "{report}");
+    assert!(report.contains("residual (input units)"), "{report}");
 }
 
 #[test]

@@ -1,8 +1,62 @@
 //! Argument types shared by several subcommands.
 
-use clap::ValueEnum;
+use clap::{Args, ValueEnum};
 
+use framereg::core::LengthUnit;
 use framereg::pose::{PoseConvention, parse_values};
+
+use super::csv_input::DEFAULT_MAX_PAIRS;
+
+/// A length unit as a command-line value (every [`LengthUnit`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum UnitArg {
+    /// millimetres
+    Mm,
+    /// metres
+    M,
+    /// micrometres
+    Um,
+    /// inches
+    In,
+}
+
+impl UnitArg {
+    /// The library's unit.
+    pub fn unit(self) -> LengthUnit {
+        match self {
+            Self::Mm => LengthUnit::Millimetre,
+            Self::M => LengthUnit::Metre,
+            Self::Um => LengthUnit::Micrometre,
+            Self::In => LengthUnit::Inch,
+        }
+    }
+}
+
+/// `--unit`, shared by every command that reads lengths.
+#[derive(Debug, Clone, Copy, Default, Args)]
+pub struct UnitArgs {
+    /// Length unit of the data, and of every length typed on the command line;
+    /// default: the input's `# unit: ...` line, else undeclared ("input
+    /// units"). A conflict with the input's line is an error.
+    #[arg(long, value_enum, value_name = "UNIT")]
+    pub unit: Option<UnitArg>,
+}
+
+impl UnitArgs {
+    /// The unit given, if any.
+    pub fn unit(self) -> Option<LengthUnit> {
+        self.unit.map(UnitArg::unit)
+    }
+}
+
+/// `--max-pairs`, shared by the commands that read a pair file.
+#[derive(Debug, Clone, Copy, Args)]
+pub struct MaxPairsArgs {
+    /// Read at most N pairs; a longer input is an error (so that an endless
+    /// pipe or /dev/zero is refused instead of filling the memory).
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_PAIRS)]
+    pub max_pairs: usize,
+}
 
 /// A pose convention as a command-line value (every [`PoseConvention`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -150,6 +204,15 @@ mod tests {
         assert!(parse_non_negative("-1e-9").is_err());
         assert!(parse_positive("0").is_err());
         assert_eq!(parse_positive("2.5").unwrap(), 2.5);
+    }
+
+    #[test]
+    fn every_unit_has_an_argument() {
+        for value in UnitArg::value_variants() {
+            let name = value.to_possible_value().unwrap().get_name().to_string();
+            assert_eq!(value.unit().symbol(), name);
+        }
+        assert_eq!(UnitArg::value_variants().len(), LengthUnit::ALL.len());
     }
 
     #[test]

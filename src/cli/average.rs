@@ -9,12 +9,13 @@ use serde::Serialize;
 use framereg::core::{Matrix4, RegistrationFile};
 use framereg_fusion::average::{self, Average, Sample};
 
-use super::args::parse_param;
+use super::args::{UnitArgs, parse_param};
 use super::csv_input::display_name;
 use super::error::{CliError, Location};
-use super::output::{check_files, print, warn, warnings_section, write_atomically};
+use super::output::{check_files, print, warn, write_atomically};
 use super::registration_file::{load, located, render};
 use super::report::{fixed, matrix4, transform_block};
+use super::warnings::report_warnings;
 
 pub const LONG_ABOUT: &str = "\
 Average several registrations of the same frames into one rigid transform.
@@ -100,6 +101,9 @@ pub struct AverageArgs {
     /// standard output.
     #[arg(short, long, value_name = "FILE")]
     pub output: Option<PathBuf>,
+
+    #[command(flatten)]
+    pub unit: UnitArgs,
 }
 
 #[derive(Debug, Serialize)]
@@ -171,7 +175,14 @@ pub fn run(args: &AverageArgs) -> Result<(), CliError> {
         .iter()
         .map(|path| load_sample(path))
         .collect::<Result<Vec<_>, _>>()?;
-    let unit = common_unit(&loaded)?;
+    let unit = match (common_unit(&loaded)?, args.unit.unit()) {
+        (Some(declared), Some(flag)) if declared != flag.symbol() => {
+            return Err(CliError::usage(format!(
+                "--unit {flag} contradicts the unit the registration files declare, {declared:?}"
+            )));
+        }
+        (declared, flag) => declared.or(flag.map(|unit| unit.symbol().to_string())),
+    };
     let samples: Vec<Sample> = loaded.iter().map(|(_, sample, _)| *sample).collect();
     let mean = averager
         .average(&samples, args.weights.as_deref())
@@ -205,8 +216,8 @@ pub fn run(args: &AverageArgs) -> Result<(), CliError> {
         },
     };
     let mut file = RegistrationFile::from(&mean.to_sample()).with_method(mean.method.clone());
-    if let Some(unit) = unit {
-        file = file.with_unit(unit);
+    if let Some(unit) = &unit {
+        file = file.with_unit(unit.clone());
     }
     let file = file
         .with_report(&report)
@@ -221,8 +232,8 @@ pub fn run(args: &AverageArgs) -> Result<(), CliError> {
             print(&json)?;
         }
     } else {
-        warn(&warnings);
-        let mut text = readable_report(&mean, &report, &warnings);
+        let mut text = readable_report(&mean, &report, unit.as_deref());
+        report_warnings(&warnings, Some(&mut text));
         if let Some(path) = &args.output {
             text.push_str(&format!("\nJSON written to {}\n", path.display()));
         }
@@ -288,7 +299,8 @@ fn describe_warnings(mean: &Average) -> Vec<String> {
 }
 
 /// The readable report.
-fn readable_report(mean: &Average, file: &AverageReport, warnings: &[String]) -> String {
+fn readable_report(mean: &Average, file: &AverageReport, unit: Option<&str>) -> String {
+    let unit = unit.unwrap_or(framereg::core::UNDECLARED);
     let mut out = String::new();
     let weighted = if file.weights.is_some() {
         ", weighted"
@@ -301,10 +313,10 @@ fn readable_report(mean: &Average, file: &AverageReport, warnings: &[String]) ->
         file.n_inputs,
         file.inputs.join(", ")
     ));
-    out.push_str(&transform_block(&mean.target_from_source, mean.scale));
+    out.push_str(&transform_block(&mean.target_from_source, mean.scale, unit));
     out.push_str(&format!(
         "\nspread of the inputs about the average:\n  rotation:    max {} deg, RMS {} deg\n  \
-         translation: max {} mm, RMS {} mm\n",
+         translation: max {} {unit}, RMS {} {unit}\n",
         fixed(file.spread.max_rotation_deg, 6),
         fixed(file.spread.rms_rotation_deg, 6),
         fixed(file.spread.max_translation, 6),
@@ -321,6 +333,5 @@ fn readable_report(mean: &Average, file: &AverageReport, warnings: &[String]) ->
             report.orthogonality_defect, report.determinant
         ));
     }
-    out.push_str(&warnings_section(warnings));
     out
 }

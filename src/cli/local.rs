@@ -11,11 +11,12 @@ use framereg::estimate::{Problem, registry};
 use framereg_fusion::FusionModel;
 use framereg_fusion::local::{LocalConfig, LocalRegistrations, QueryMode, ZoneCount};
 
-use super::args::parse_param;
+use super::args::{MaxPairsArgs, UnitArgs, parse_param};
 use super::csv_input::read_pairs;
 use super::error::CliError;
 use super::output::{check_files, print, to_json, warn, write_atomically};
 use super::report::{Table, fixed};
+use super::unit::{extent_warning, resolve};
 
 pub const LONG_ABOUT: &str = "\
 Fit local registrations: the point pairs are clustered into zones by their source \
@@ -39,7 +40,8 @@ Examples:
   framereg local pairs.csv --zones 3 --method umeyama -o cell-local.json --json
   framereg convert --model cell-local.json --pose \"100, 50, 20, 180, 0, 90\"
 
-JSON summary fields: model, method, mode (\"nearest\" or \"blended\"), zones \
+JSON summary fields: model, method, mode (\"nearest\" or \"blended\"), unit \
+(\"mm\", \"m\", \"um\", \"in\" or null), zones \
 [{zone, center, pairs, rms, max_residual}], n_pairs.";
 
 /// Arguments of `framereg local`.
@@ -77,6 +79,12 @@ pub struct LocalArgs {
     /// Seed for the clustering and randomised methods.
     #[arg(long, value_name = "N", default_value_t = framereg::core::DEFAULT_SEED)]
     pub seed: u64,
+
+    #[command(flatten)]
+    pub unit: UnitArgs,
+
+    #[command(flatten)]
+    pub max_pairs: MaxPairsArgs,
 }
 
 fn parse_zones(text: &str) -> Result<ZoneCount, String> {
@@ -98,6 +106,7 @@ struct SummaryJson {
     model: String,
     method: String,
     mode: &'static str,
+    unit: Option<framereg::core::LengthUnit>,
     n_pairs: usize,
     zones: Vec<ZoneJson>,
     warnings: Vec<String>,
@@ -110,7 +119,8 @@ struct SummaryJson {
 /// unwritable model file.
 pub fn run(args: &LocalArgs) -> Result<(), CliError> {
     check_files(&[("PAIRS", &args.pairs)], Some(&args.output))?;
-    let input = read_pairs(&args.pairs)?;
+    let input = read_pairs(&args.pairs, args.max_pairs.max_pairs)?;
+    let unit = resolve(args.unit.unit(), input.unit, &input.file)?;
     let estimator = registry::create(&args.method, &args.params).map_err(|e| match e {
         RegistrationError::UnknownMethod { .. } | RegistrationError::InvalidParameter { .. } => {
             CliError::usage(e.to_string())
@@ -134,11 +144,13 @@ pub fn run(args: &LocalArgs) -> Result<(), CliError> {
         }
     })?;
 
-    let warnings: Vec<String> = model.warnings().iter().map(ToString::to_string).collect();
+    let mut warnings: Vec<String> = model.warnings().iter().map(ToString::to_string).collect();
+    warnings.extend(extent_warning(unit, &input.pairs));
     let summary = SummaryJson {
         model: args.output.display().to_string(),
         method: model.method().to_string(),
         mode: if args.blend { "blended" } else { "nearest" },
+        unit,
         n_pairs: input.pairs.len(),
         zones: model
             .zones()
@@ -173,7 +185,10 @@ fn readable_summary(summary: &SummaryJson, file: &str) -> String {
         summary.mode,
         summary.n_pairs
     );
-    let mut table = Table::new(&["zone", "center", "pairs", "RMS mm", "max mm"]).left(1);
+    let label = framereg::core::unit_label(summary.unit);
+    let rms = format!("RMS ({label})");
+    let max = format!("max ({label})");
+    let mut table = Table::new(&["zone", "center", "pairs", &rms, &max]).left(1);
     for zone in &summary.zones {
         table.row(vec![
             zone.zone.to_string(),

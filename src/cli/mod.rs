@@ -11,6 +11,7 @@ pub mod demo;
 pub mod error;
 pub mod json_input;
 pub mod ks;
+pub mod line_reader;
 pub mod local;
 pub mod methods;
 pub mod output;
@@ -19,7 +20,9 @@ pub mod register;
 pub mod registration_file;
 pub mod report;
 pub mod simulate;
+pub mod unit;
 pub mod userframe;
+pub mod warnings;
 
 use std::process::ExitCode;
 

@@ -6,16 +6,19 @@ use clap::Args;
 use serde::Serialize;
 
 use framereg::core::{
-    Degeneracy, Frame, Registration, RegistrationError, RegistrationFile, Warning,
+    Degeneracy, Frame, LengthUnit, Registration, RegistrationError, RegistrationFile,
+    ResidualStats, Warning, unit_label,
 };
 use framereg::estimate::{Problem, registry};
 
-use super::args::parse_param;
+use super::args::{MaxPairsArgs, UnitArgs, parse_param};
 use super::csv_input::{PAIR_COLUMNS, PairsFile, read_pairs};
 use super::error::{CliError, Location};
-use super::output::{check_files, print, warn, warnings_section, write_atomically};
+use super::output::{check_files, print, write_atomically};
 use super::registration_file::render;
-use super::report::{Table, fixed, transform_block};
+use super::report::{Table, fixed, rejected_pairs, residual_stats_block, transform_block};
+use super::unit::{decimals, extent_warning, resolve};
+use super::warnings::report_warnings;
 
 /// Up to this many pairs the readable report lists every residual.
 pub const RESIDUAL_TABLE_LIMIT: usize = 20;
@@ -28,18 +31,25 @@ frame (src_x, src_y, src_z; the robot base R) and the target frame (dst_x, dst_y
 dst_z; the world N). The first line that is not blank or a comment is the header; \
 columns are matched by name in any order; an optional `weight` column gives each \
 pair's relative trust (1/sigma^2 is the usual choice). Lines starting with `#` are \
-comments and blank lines are ignored. Any other column is an error.
+comments and blank lines are ignored. An optional `name` column names each pair \
+(a seat or station) in every message. Any other column is an error. A comment \
+`# unit: m` (or mm, um, in) declares the length unit, as --unit does; a conflict \
+between the two is an error. Undeclared, lengths are reported in \"input units\". \
+At most --max-pairs pairs are read.
 
 Without --json a readable report goes to standard output: the method, the pair \
-count, the 4x4 matrix H(N<-R), the pose as xyzrpy (x, y, z mm; roll, pitch, yaw \
-degrees), the RMS and largest residual, the per-pair residuals for up to 20 \
-pairs, and every warning. With --json one JSON object goes to standard output instead (or to FILE \
+count, the unit, the 4x4 matrix H(N<-R), the pose as xyzrpy (x, y, z in the data's \
+unit; roll, pitch, yaw degrees), evo's residual statistics (rms, mean, median, \
+std, min, max over the fitted pairs, as evo_ape computes them), the per-pair \
+residuals for up to 20 pairs, the rejected pairs by name and line (the first few \
+and a count), and every warning. With --json one JSON object goes to standard output instead (or to FILE \
 with -o). Without --json, -o FILE still writes the JSON object, and the report \
 goes to standard output. The file is written atomically: it is complete or not \
 there at all. Warnings (nearly collinear points, a pair whose distances disagree \
 between the frames, a mirror-image fit, ...) go to standard error as \
 `warning: ...` lines, into the JSON's diagnostics.warnings, and at the end of \
-the readable report.
+the readable report (when standard output and standard error are the same \
+terminal, only the report shows them).
 
 Pairs are numbered from 0 in file order (as in the JSON arrays); messages give \
 the line number too, e.g. \"pair 4 (line 7)\".";
@@ -61,8 +71,11 @@ A minimal PAIRS.csv:
   0,150,0,493.934,256.066,0
 
 JSON fields (a registration file, schema framereg-registration version 1): \
-schema, version, method, unit (null: undeclared), target_from_source {rotation \
-(3x3, row-major), translation}, scale, n_pairs, rms, max_residual, residuals (input order), inliers (null \
+schema, version, method, unit (\"mm\", \"m\", \"um\", \"in\"; null: undeclared), \
+target_from_source {rotation (3x3, row-major), translation}, scale, n_pairs, rms, \
+max_residual, residual_stats {rms, mean, median, std, min, max} (over the fitted \
+pairs; evo's APE statistics), residuals (input order), names (the name column, or \
+null), inliers (null \
 unless the method classifies or some weights are 0; rms and max_residual are \
 over the inliers then), weights (a robust method's final per-pair \
 weights; null otherwise), diagnostics (warnings as strings, geometry, \
@@ -98,6 +111,12 @@ pub struct RegisterArgs {
     /// Seed for randomised methods (the same seed gives the same result).
     #[arg(long, value_name = "N", default_value_t = framereg::core::DEFAULT_SEED)]
     pub seed: u64,
+
+    #[command(flatten)]
+    pub unit: UnitArgs,
+
+    #[command(flatten)]
+    pub max_pairs: MaxPairsArgs,
 }
 
 /// Runs `framereg register`.
@@ -107,7 +126,8 @@ pub struct RegisterArgs {
 /// failed estimate (with pair indices and lines), or an unwritable output file.
 pub fn run(args: &RegisterArgs) -> Result<(), CliError> {
     check_files(&[("PAIRS", &args.pairs)], args.output.as_deref())?;
-    let input = read_pairs(&args.pairs)?;
+    let input = read_pairs(&args.pairs, args.max_pairs.max_pairs)?;
+    let unit = resolve(args.unit.unit(), input.unit, &input.file)?;
     let estimator = registry::create(&args.method, &args.params).map_err(|e| match e {
         RegistrationError::UnknownMethod { .. } | RegistrationError::InvalidParameter { .. } => {
             CliError::usage(e.to_string())
@@ -127,25 +147,31 @@ pub fn run(args: &RegisterArgs) -> Result<(), CliError> {
 
     let mut warnings: Vec<String> = Vec::new();
     for warning in &registration.diagnostics.warnings {
-        let message = describe_warning(warning, &input);
+        let message = describe_warning(warning, &input, unit);
         if !warnings.contains(&message) {
             warnings.push(message);
         }
     }
+    if let Some(message) = extent_warning(unit, &input.pairs) {
+        warnings.push(message);
+    }
     let json = render(&registration_file(
         &registration,
+        &input,
+        unit,
         diagnostics_json(&registration, &warnings)?,
     )?)?;
-    warn(&warnings);
     if let Some(path) = &args.output {
         write_atomically(path, json.as_bytes())?;
     }
     if args.json {
+        report_warnings(&warnings, None);
         if args.output.is_none() {
             print(&json)?;
         }
     } else {
-        let mut report = readable_report(&registration, &input, &warnings);
+        let mut report = readable_report(&registration, &input, unit);
+        report_warnings(&warnings, Some(&mut report));
         if let Some(path) = &args.output {
             report.push_str(&format!("\nJSON written to {}\n", path.display()));
         }
@@ -161,30 +187,45 @@ struct RegisterReport<'a> {
     n_pairs: usize,
     rms: f64,
     max_residual: f64,
+    residual_stats: Option<ResidualStats>,
     residuals: &'a [f64],
+    names: &'a Option<Vec<String>>,
     inliers: &'a Option<Vec<bool>>,
     weights: &'a Option<Vec<f64>>,
     diagnostics: serde_json::Value,
 }
 
-/// The registration file of a registration: the map, the method, no declared
-/// unit, and the fit's report with the diagnostics already rendered.
+/// The registration file of a registration: the map, the method, the unit
+/// (when declared), and the fit's report with the diagnostics already rendered.
 fn registration_file(
     registration: &Registration,
+    input: &PairsFile,
+    unit: Option<LengthUnit>,
     diagnostics: serde_json::Value,
 ) -> Result<RegistrationFile, CliError> {
-    RegistrationFile::new(&registration.target_from_source, registration.scale)
-        .with_method(registration.method.clone())
-        .with_report(&RegisterReport {
-            n_pairs: registration.residuals.len(),
-            rms: registration.rms(),
-            max_residual: registration.max_residual(),
-            residuals: &registration.residuals,
-            inliers: &registration.inliers,
-            weights: &registration.weights,
-            diagnostics,
-        })
-        .map_err(|e| CliError::Failed(format!("cannot write the registration file: {e}")))
+    let mut file = RegistrationFile::new(&registration.target_from_source, registration.scale)
+        .with_method(registration.method.clone());
+    if let Some(unit) = unit {
+        file = file.with_unit(unit.symbol());
+    }
+    file.with_report(&RegisterReport {
+        n_pairs: registration.residuals.len(),
+        rms: registration.rms(),
+        max_residual: registration.max_residual(),
+        residual_stats: fitted_stats(registration),
+        residuals: &registration.residuals,
+        names: &input.names,
+        inliers: &registration.inliers,
+        weights: &registration.weights,
+        diagnostics,
+    })
+    .map_err(|e| CliError::Failed(format!("cannot write the registration file: {e}")))
+}
+
+/// evo's statistics of the residuals of the pairs the fit used (its inliers, or
+/// the pairs of positive weight; every pair without a mask).
+fn fitted_stats(registration: &Registration) -> Option<ResidualStats> {
+    ResidualStats::of_masked(&registration.residuals, registration.inliers.as_deref())
 }
 
 /// The diagnostics as JSON: core's structured figures, with `warnings` replaced
@@ -240,7 +281,7 @@ fn frame_columns(frame: Frame) -> String {
 }
 
 /// A warning with pair indices turned into "pair i (line l)".
-fn describe_warning(warning: &Warning, input: &PairsFile) -> String {
+fn describe_warning(warning: &Warning, input: &PairsFile, unit: Option<LengthUnit>) -> String {
     match warning {
         Warning::RigidInconsistency(worst) => {
             let other = match worst.second {
@@ -250,9 +291,10 @@ fn describe_warning(warning: &Warning, input: &PairsFile) -> String {
             let blame = match worst.likely_culprit {
                 Some(culprit) => format!(
                     "{} is likely mis-measured (its distances to the other pairs disagree by \
-                     a median of {} mm)",
+                     a median of {} {})",
                     input.describe_pair(culprit),
-                    fixed(worst.culprit_median_difference, 6)
+                    fixed(worst.culprit_median_difference, 6),
+                    unit_label(unit)
                 ),
                 None => "one of them may be mis-measured".to_string(),
             };
@@ -452,9 +494,14 @@ fn describe_lines(input: &PairsFile) -> String {
     }
 }
 
-/// The readable report, ending with every warning (the messages of
-/// [`describe_warning`], as standard error gets them).
-fn readable_report(registration: &Registration, input: &PairsFile, warnings: &[String]) -> String {
+/// The readable report (the warnings are appended by the caller, see
+/// [`report_warnings`]).
+fn readable_report(
+    registration: &Registration,
+    input: &PairsFile,
+    unit: Option<LengthUnit>,
+) -> String {
+    let label = unit_label(unit);
     let mut out = String::new();
     let n = registration.residuals.len();
     let weighted = if input.weights.is_some() {
@@ -463,12 +510,13 @@ fn readable_report(registration: &Registration, input: &PairsFile, warnings: &[S
         ""
     };
     out.push_str(&format!(
-        "registration: {} on {n} point pairs from {}{weighted}\n\n",
+        "registration: {} on {n} point pairs from {}{weighted}\nlengths in {label}\n\n",
         registration.method, input.file
     ));
     out.push_str(&transform_block(
         &registration.target_from_source,
         registration.scale,
+        label,
     ));
     // A robust method reports its own weights and inliers; any other method has a
     // mask only when some weights were zero, and those pairs were left out.
@@ -486,9 +534,9 @@ fn readable_report(registration: &Registration, input: &PairsFile, warnings: &[S
         let [a, b, c] = triangle.indices;
         let [p1p2, p1p3, p2p3] = triangle.side_lengths;
         out.push_str(&format!(
-            "\ntriangle p1, p2, p3 = {}, {}, {} (source frame):\n  sides |p1p2| {} mm, \
-             |p1p3| {} mm, |p2p3| {} mm; smallest angle {} deg; p3 {} mm from the line \
-             p1p2\n",
+            "\ntriangle p1, p2, p3 = {}, {}, {} (source frame):\n  sides |p1p2| {} {label}, \
+             |p1p3| {} {label}, |p2p3| {} {label}; smallest angle {} deg; p3 {} {label} from \
+             the line p1p2\n",
             input.describe_pair(a),
             input.describe_pair(b),
             input.describe_pair(c),
@@ -499,34 +547,60 @@ fn readable_report(registration: &Registration, input: &PairsFile, warnings: &[S
             fixed(triangle.p3_distance_from_line, 3),
         ));
     }
+    let places = decimals(unit);
     out.push_str(&format!(
-        "\nRMS residual:     {} mm{over}\nlargest residual: {} mm\n",
-        fixed(registration.rms(), 6),
-        fixed(registration.max_residual(), 6)
+        "\nRMS residual:     {} {label}{over}\nlargest residual: {} {label}\n",
+        fixed(registration.rms(), places),
+        fixed(registration.max_residual(), places)
     ));
+    if let Some(stats) = fitted_stats(registration) {
+        let fitted = registration
+            .inliers
+            .as_ref()
+            .map_or(n, |mask| mask.iter().filter(|&&keep| keep).count());
+        out.push_str(&residual_stats_block(&stats, fitted, label, places));
+    }
+    if let Some(inliers) = &registration.inliers {
+        out.push_str(&rejected_pairs(inliers, |index| input.describe_pair(index)));
+    }
     if n <= RESIDUAL_TABLE_LIMIT {
-        let mut header = vec!["pair", "line"];
+        let mut header = vec!["pair".to_string()];
+        if input.names.is_some() {
+            header.push("name".to_string());
+        }
+        header.push("line".to_string());
         if input.weights.is_some() {
-            header.push("weight");
+            header.push("weight".to_string());
         }
         if registration.inliers.is_some() {
-            header.push(if registration.weights.is_some() {
-                "inlier"
-            } else {
-                "fitted"
-            });
+            header.push(
+                if registration.weights.is_some() {
+                    "inlier"
+                } else {
+                    "fitted"
+                }
+                .to_string(),
+            );
         }
-        header.push("residual mm");
+        header.push(format!("residual ({label})"));
+        let header: Vec<&str> = header.iter().map(String::as_str).collect();
         let mut table = Table::new(&header);
+        if input.names.is_some() {
+            table = table.left(1);
+        }
         for (index, residual) in registration.residuals.iter().enumerate() {
-            let mut row = vec![index.to_string(), input.lines[index].to_string()];
+            let mut row = vec![index.to_string()];
+            if input.names.is_some() {
+                row.push(input.name(index).unwrap_or("").to_string());
+            }
+            row.push(input.lines[index].to_string());
             if let Some(weights) = &input.weights {
                 row.push(weights[index].to_string());
             }
             if let Some(inliers) = &registration.inliers {
                 row.push(if inliers[index] { "yes" } else { "no" }.to_string());
             }
-            row.push(fixed(*residual, 6));
+            row.push(fixed(*residual, places));
             table.row(row);
         }
         out.push('\n');
@@ -536,6 +610,5 @@ fn readable_report(registration: &Registration, input: &PairsFile, warnings: &[S
             "({n} pairs: residuals are listed in the JSON output, not here)\n"
         ));
     }
-    out.push_str(&warnings_section(warnings));
     out
 }

@@ -1,13 +1,14 @@
 //! Human-readable report formatting: fixed-point numbers, matrices and
 //! right-aligned tables.
 
-use framereg::core::{Isometry3, Matrix4, Similarity3};
+use framereg::core::{Isometry3, Matrix4, ResidualStats, Similarity3};
 use framereg::pose::{Pose, PoseConvention};
 
 /// The transform section of a readable report (`register`, `average`): the 4×4
 /// matrix `target_from_source` with the scale folded into its rotation block, the
-/// pose in `xyzrpy`, and the scale.
-pub fn transform_block(target_from_source: &Isometry3, scale: f64) -> String {
+/// pose in `xyzrpy` (lengths in `unit`, e.g. "mm" or "input units"), and the
+/// scale.
+pub fn transform_block(target_from_source: &Isometry3, scale: f64, unit: &str) -> String {
     let mut out = String::from("target_from_source (world_from_robot, H(N<-R)), 4x4:\n");
     let matrix = Similarity3::from_isometry(*target_from_source, scale).to_homogeneous();
     out.push_str(&matrix4(&matrix, 9, "  "));
@@ -22,11 +23,69 @@ pub fn transform_block(target_from_source: &Isometry3, scale: f64) -> String {
         .map(|v| fixed(*v, 6))
         .collect();
     out.push_str(&format!(
-        "\npose (xyzrpy: x, y, z mm; roll, pitch, yaw deg):\n  {}\n",
+        "\npose (xyzrpy: x, y, z {unit}; roll, pitch, yaw deg):\n  {}\n",
         values.join(", ")
     ));
     out.push_str(&format!("scale: {scale}\n"));
     out
+}
+
+/// How many rejected pairs a report names before it only counts the rest.
+pub const REJECTED_NAMED: usize = 10;
+
+/// evo's APE statistics of the fitted residuals, one line each.
+pub fn residual_stats_block(
+    stats: &ResidualStats,
+    fitted: usize,
+    unit: &str,
+    decimals: usize,
+) -> String {
+    let plural = if fitted == 1 { "" } else { "s" };
+    let mut table = Table::new(&["", ""]).left(0);
+    for (name, value) in [
+        ("rms", stats.rms),
+        ("mean", stats.mean),
+        ("median", stats.median),
+        ("std", stats.std),
+        ("min", stats.min),
+        ("max", stats.max),
+    ] {
+        table.row(vec![name.to_string(), fixed(value, decimals)]);
+    }
+    let rendered = table.render("  ");
+    // The empty header line of the table is dropped.
+    let body: String = rendered.lines().skip(1).map(|l| format!("{l}\n")).collect();
+    format!(
+        "\nresidual statistics ({unit}; over the {fitted} fitted pair{plural}, as evo_ape \
+         computes them: population std):\n{body}"
+    )
+}
+
+/// "rejected: 3 pairs: pair 2 \"s2\" (line 4), ..." naming the first
+/// [`REJECTED_NAMED`] and counting the rest; nothing when none is rejected.
+pub fn rejected_pairs(inliers: &[bool], describe: impl Fn(usize) -> String) -> String {
+    let rejected: Vec<usize> = (0..inliers.len()).filter(|&i| !inliers[i]).collect();
+    if rejected.is_empty() {
+        return String::new();
+    }
+    let plural = if rejected.len() == 1 { "" } else { "s" };
+    let mut named: Vec<String> = rejected
+        .iter()
+        .take(REJECTED_NAMED)
+        .map(|&i| describe(i))
+        .collect();
+    if rejected.len() > REJECTED_NAMED {
+        named.push(format!(
+            "and {} more (the JSON's inliers mask has them all)",
+            rejected.len() - REJECTED_NAMED
+        ));
+    }
+    format!(
+        "\nrejected: {} pair{plural} of {}: {}\n",
+        rejected.len(),
+        inliers.len(),
+        named.join(", ")
+    )
 }
 
 /// `value` with `decimals` digits after the point, never `-0.000`.
@@ -167,6 +226,35 @@ mod tests {
             "1, 0.30000000000000004"
         );
         assert_eq!(pose_values(&[1.0, 0.1 + 0.2], Some(3)), "1, 0.3");
+    }
+
+    #[test]
+    fn rejected_pairs_are_named_then_counted() {
+        let mut inliers = vec![true; 30];
+        assert_eq!(rejected_pairs(&inliers, |i| format!("p{i}")), "");
+        inliers[3] = false;
+        assert_eq!(
+            rejected_pairs(&inliers, |i| format!("p{i}")),
+            "\nrejected: 1 pair of 30: p3\n"
+        );
+        for flag in inliers.iter_mut().skip(10).take(12) {
+            *flag = false;
+        }
+        let text = rejected_pairs(&inliers, |i| format!("p{i}"));
+        assert!(
+            text.starts_with("\nrejected: 13 pairs of 30: p3, p10, "),
+            "{text}"
+        );
+        assert!(text.contains("p18, and 3 more"), "{text}");
+    }
+
+    #[test]
+    fn statistics_are_listed_with_their_unit() {
+        let stats = ResidualStats::of(&[1.0, 3.0]).unwrap();
+        let text = residual_stats_block(&stats, 2, "m", 6);
+        assert!(text.contains("(m; over the 2 fitted pairs"), "{text}");
+        assert!(text.contains("  median  2.000000\n"), "{text}");
+        assert!(text.contains("  std     1.000000\n"), "{text}");
     }
 
     #[test]

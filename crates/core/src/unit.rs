@@ -71,7 +71,7 @@ pub struct ImplausibleExtent {
 impl fmt::Display for ImplausibleExtent {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let metres = self.extent * self.unit.metres();
-        let [low, high] = self.unit.plausible_extent_metres();
+        let [low, _] = self.unit.plausible_extent_metres();
         let size = if metres < low { "small" } else { "large" };
         write!(
             f,
