@@ -512,7 +512,11 @@ impl Table {
 
     /// Parses field `column` of `row` as a finite number; `what` names the row in
     /// the messages (e.g. "pair 4").
-    fn number(&self, row: &Row, column: usize, what: &str) -> Result<f64, CliError> {
+    ///
+    /// # Errors
+    /// An empty field, text that is not a number, or a non-finite number, at
+    /// the field's location.
+    pub fn number(&self, row: &Row, column: usize, what: &str) -> Result<f64, CliError> {
         let text = &row.fields[column];
         let location = Location::field(&self.file, row.line, column + 1, &self.columns[column]);
         if text.is_empty() {
