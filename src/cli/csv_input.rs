@@ -26,6 +26,7 @@ use framereg::core::{LengthUnit, PointPair};
 
 use super::error::{CliError, Location};
 use super::line_reader::LineReader;
+use super::progress::Progress;
 
 /// The columns of a point-pair file, in the order of a [`PointPair`]'s six
 /// coordinates.
@@ -679,7 +680,11 @@ pub fn read_pairs(path: &Path, max_pairs: usize) -> Result<PairsFile, CliError> 
     let table = stream.header_table();
     let columns = pair_columns(&table)?;
     let mut pairs = PairsFile::empty(&table, columns);
+    let progress = Progress::start(format!("reading {name}:"), "pairs");
     while let Some(row) = stream.next_row()? {
+        if pairs.pairs.len() % 65_536 == 0 {
+            progress.set_position(pairs.pairs.len() as u64);
+        }
         if pairs.pairs.len() >= max_pairs {
             return Err(CliError::input(
                 Location::line(&name, row.line),

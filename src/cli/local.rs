@@ -15,6 +15,7 @@ use super::args::{MaxPairsArgs, UnitArgs, parse_param};
 use super::csv_input::read_pairs;
 use super::error::CliError;
 use super::output::{check_files, print, to_json, warn, write_atomically};
+use super::progress::Progress;
 use super::report::{Table, fixed};
 use super::unit::{extent_warning, resolve};
 
@@ -137,6 +138,8 @@ pub fn run(args: &LocalArgs) -> Result<(), CliError> {
         QueryMode::Nearest
     };
     let config = LocalConfig::new().with_zones(args.zones).with_mode(mode);
+    let progress = Progress::start("local: fitting the zones of", "pairs");
+    progress.set_position(input.pairs.len() as u64);
     let model = LocalRegistrations::fit(&problem, estimator.as_ref(), &config).map_err(|e| {
         match CliError::from(e) {
             CliError::Failed(message) => CliError::Failed(format!("{}: {message}", input.file)),
@@ -144,6 +147,7 @@ pub fn run(args: &LocalArgs) -> Result<(), CliError> {
         }
     })?;
 
+    drop(progress);
     let mut warnings: Vec<String> = model.warnings().iter().map(ToString::to_string).collect();
     warnings.extend(extent_warning(unit, &input.pairs));
     let summary = SummaryJson {

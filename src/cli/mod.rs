@@ -4,6 +4,7 @@
 pub mod args;
 pub mod associate;
 pub mod average;
+pub mod completions;
 pub mod convert;
 pub mod cop;
 pub mod csv_input;
@@ -16,6 +17,7 @@ pub mod local;
 pub mod methods;
 pub mod output;
 pub mod pairs;
+pub mod progress;
 pub mod register;
 pub mod registration_file;
 pub mod report;
@@ -39,8 +41,9 @@ in a source frame (the robot base R) onto the same points measured in a target f
 NIST 3-point method (Marvel & Van Wyk) and least-squares estimators over any number \
 of points, and says how well the points fit.
 
-Lengths are in the input's unit (millimetres in the paper and the reports); angles \
-are degrees in files and reports.";
+Lengths are in the input's unit, which --unit (mm, m, um, in) or a `# unit: m` \
+line in the input declares; undeclared, reports say \"input units\". Angles are \
+degrees in files and reports.";
 
 const AFTER_HELP: &str = "\
 Examples:
@@ -55,6 +58,7 @@ Examples:
   framereg average short.json long.json cop.json --method chordal   # one registration from several
   framereg local pairs.csv --zones auto --blend -o cell-local.json  # a registration per zone
   framereg convert --model cell-local.json --pose \"100, 50, 20, 180, 0, 90\"
+  framereg completions bash > ~/.local/share/bash-completion/completions/framereg
 
 Exit status: 0 on success, 1 for bad input data or a failed registration, 2 for a \
 command line that cannot be acted on.";
@@ -117,6 +121,9 @@ pub enum Command {
     /// Write a simulated work-cell scenario (framereg-sim) as CSV and JSON files.
     #[command(long_about = simulate::LONG_ABOUT)]
     Simulate(simulate::SimulateArgs),
+    /// Print a shell completion script (bash, zsh, fish, powershell, elvish).
+    #[command(long_about = completions::LONG_ABOUT)]
+    Completions(completions::CompletionsArgs),
 }
 
 /// Runs the subcommand.
@@ -137,6 +144,7 @@ pub fn run(cli: &Cli) -> Result<(), CliError> {
         Command::Average(args) => average::run(args),
         Command::Local(args) => local::run(args),
         Command::Simulate(args) => simulate::run(args),
+        Command::Completions(args) => completions::run(args),
     }
 }
 
@@ -180,6 +188,7 @@ fn name(command: &Command) -> &'static str {
         Command::Average(_) => "average",
         Command::Local(_) => "local",
         Command::Simulate(_) => "simulate",
+        Command::Completions(_) => "completions",
     }
 }
 

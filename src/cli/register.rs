@@ -15,6 +15,7 @@ use super::args::{MaxPairsArgs, UnitArgs, parse_param};
 use super::csv_input::{PAIR_COLUMNS, PairsFile, read_pairs};
 use super::error::{CliError, Location};
 use super::output::{check_files, print, write_atomically};
+use super::progress::Progress;
 use super::registration_file::render;
 use super::report::{Table, fixed, rejected_pairs, residual_stats_block, transform_block};
 use super::unit::{decimals, extent_warning, resolve};
@@ -141,9 +142,12 @@ pub fn run(args: &RegisterArgs) -> Result<(), CliError> {
     problem
         .validate(estimator.min_pairs())
         .map_err(|e| explain(&e, &input, estimator.name(), estimator.min_pairs()))?;
+    let progress = Progress::start(format!("{}: fitting", estimator.name()), "pairs");
+    progress.set_position(input.pairs.len() as u64);
     let registration = estimator
         .estimate(&problem)
         .map_err(|e| explain(&e, &input, estimator.name(), estimator.min_pairs()))?;
+    drop(progress);
 
     let mut warnings: Vec<String> = Vec::new();
     for warning in &registration.diagnostics.warnings {
