@@ -286,6 +286,7 @@ fn frame_columns(frame: Frame) -> String {
 
 /// A warning with pair indices turned into "pair i (line l)".
 fn describe_warning(warning: &Warning, input: &PairsFile, unit: Option<LengthUnit>) -> String {
+    let label = unit_label(unit);
     match warning {
         Warning::RigidInconsistency(worst) => {
             let other = match worst.second {
@@ -295,16 +296,15 @@ fn describe_warning(warning: &Warning, input: &PairsFile, unit: Option<LengthUni
             let blame = match worst.likely_culprit {
                 Some(culprit) => format!(
                     "{} is likely mis-measured (its distances to the other pairs disagree by \
-                     a median of {} {})",
+                     a median of {} {label})",
                     input.describe_pair(culprit),
                     fixed(worst.culprit_median_difference, 6),
-                    unit_label(unit)
                 ),
                 None => "one of them may be mis-measured".to_string(),
             };
             format!(
-                "distances disagree between the frames: {} to {other} is {} in the source and \
-                 {} in the target ({}); {blame}",
+                "distances disagree between the frames: {} to {other} is {} {label} in the \
+                 source and {} {label} in the target ({}); {blame}",
                 input.describe_pair(worst.first),
                 fixed(worst.source_distance, 6),
                 fixed(worst.target_distance, 6),
