@@ -13,13 +13,16 @@ use framereg_acquire::stream::StreamReport;
 use framereg_acquire::trajectory::{Trajectory, TrajectoryFormat};
 use framereg_acquire::{AcquireError, Stream};
 
-use super::args::{parse_finite, parse_non_negative};
-use super::csv_input::{display_name, read_text};
+use framereg::core::LengthUnit;
+
+use super::args::{UnitArgs, parse_finite, parse_non_negative};
+use super::csv_input::{declared_unit_in_text, display_name, read_text};
 use super::error::CliError;
 use super::output::check_files;
 use super::output::{print, to_json, warn, warnings_section, write_atomically};
-use super::pairs::pairs_csv;
+use super::pairs_output::named_pairs_csv;
 use super::report::rounded;
+use super::unit::resolve;
 
 /// At most this many dropped samples get a warning line of their own; the rest
 /// are counted in one more line (and all are in the JSON).
@@ -47,7 +50,9 @@ the files must have the same number of poses, and --max-diff and --offset do not
 apply.
 
 PAIRS.csv is written atomically with the header src_x,src_y,src_z,dst_x,dst_y,dst_z \
-and every number in its shortest round-trip form, so `framereg register` reads back \
+(after a `name` column with --names: the estimate timestamps, or KITTI lines; and \
+after a `# unit: ...` line when --unit or a `# unit:` line in either file declares \
+one) and every number in its shortest round-trip form, so `framereg register` reads back \
 exactly the positions of the streams. A summary (pairs matched, samples dropped \
 and unused, each stream's rate) goes to standard output, or one JSON object with \
 --json. Each dropped sample (up to 10, then a count) and each stream health \
@@ -128,6 +133,14 @@ pub struct AssociateArgs {
     /// Print one JSON object instead of the readable summary.
     #[arg(long)]
     pub json: bool,
+
+    /// Write a `name` column: each pair's estimate timestamp as written (TUM),
+    /// or `line_N`, the line of the estimate's pose (KITTI).
+    #[arg(long)]
+    pub names: bool,
+
+    #[command(flatten)]
+    pub unit: UnitArgs,
 }
 
 #[derive(Debug, Serialize)]
@@ -225,15 +238,30 @@ pub fn run(args: &AssociateArgs) -> Result<(), CliError> {
             )));
         }
     }
-    let read = |path: &PathBuf| -> Result<(Trajectory, String), CliError> {
+    type Read = (Trajectory, String, Option<LengthUnit>);
+    let read = |path: &PathBuf| -> Result<Read, CliError> {
         let name = display_name(path);
         let text = read_text(path)?;
+        let unit = resolve(
+            args.unit.unit(),
+            declared_unit_in_text(&name, &text)?,
+            &name,
+        )?;
         let trajectory =
             Trajectory::parse(format, &text).map_err(|e| CliError::parse(&name, &e))?;
-        Ok((trajectory, name))
+        Ok((trajectory, name, unit))
     };
-    let (estimate, estimate_name) = read(&args.estimate)?;
-    let (reference, reference_name) = read(&args.reference)?;
+    let (estimate, estimate_name, estimate_unit) = read(&args.estimate)?;
+    let (reference, reference_name, reference_unit) = read(&args.reference)?;
+    if let (Some(e), Some(r)) = (estimate_unit, reference_unit)
+        && e != r
+    {
+        return Err(CliError::usage(format!(
+            "{estimate_name} declares the unit {e} and {reference_name} {r}; the streams must \
+             be in one unit"
+        )));
+    }
+    let unit = estimate_unit.or(reference_unit);
     let streams = Streams {
         estimate,
         reference,
@@ -252,7 +280,8 @@ pub fn run(args: &AssociateArgs) -> Result<(), CliError> {
         .map_err(|e| explain(e, &streams))?;
 
     let warnings = warnings(&association, &streams);
-    let csv = pairs_csv(&association.pairs);
+    let names: Option<Vec<String>> = args.names.then(|| pair_names(&association, &streams));
+    let csv = named_pairs_csv(&association.pairs, names.as_deref(), unit);
     warn(&warnings);
     write_atomically(&args.output, csv.as_bytes())?;
 
@@ -296,6 +325,22 @@ pub fn run(args: &AssociateArgs) -> Result<(), CliError> {
     } else {
         print(&readable(&association, &streams, &args.output, &warnings))
     }
+}
+
+/// The name of each pair: the estimate's timestamp as written (shortest
+/// round-trip form), or `line_N` for a KITTI pose.
+fn pair_names(association: &Association, streams: &Streams) -> Vec<String> {
+    association
+        .matches
+        .iter()
+        .map(|m| match m.estimate_time {
+            Some(time) => time.to_string(),
+            None => streams.estimate.line(m.estimate_index).map_or_else(
+                || format!("pose_{}", m.estimate_index + 1),
+                |line| format!("line_{line}"),
+            ),
+        })
+        .collect()
 }
 
 fn matched_by(association: &Association) -> &'static str {

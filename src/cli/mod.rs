@@ -17,6 +17,7 @@ pub mod local;
 pub mod methods;
 pub mod output;
 pub mod pairs;
+pub mod pairs_output;
 pub mod progress;
 pub mod register;
 pub mod registration_file;

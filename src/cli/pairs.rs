@@ -2,23 +2,24 @@
 //! and the world points measured at the same stations, with an optional TCP
 //! offset. Also the writer of point-pair CSV files that `associate` shares.
 
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use clap::Args;
 use serde::Serialize;
 
-use framereg::core::{Point3, PointPair, Vector3};
+use framereg::core::{LengthUnit, Point3, PointPair, Vector3, unit_label};
 use framereg::pose::PoseConvention;
 use framereg_acquire::tool_pose::{
     PairedBy, RobotPoses, ToolPairs, WorldPoints, pair_tool_points, parse_tcp_offset,
 };
 
-use super::args::ConventionArg;
-use super::csv_input::{PAIR_COLUMNS, display_name, read_text};
-use super::error::CliError;
+use super::args::{ConventionArg, UnitArgs};
+use super::csv_input::{declared_unit_in_text, display_name, read_text};
+use super::error::{CliError, Location};
 use super::output::{check_files, print, to_json, warn, warnings_section, write_atomically};
+use super::pairs_output::named_pairs_csv;
 use super::report::{Table, fixed, pose_values};
+use super::unit::{extent_warning, resolve};
 
 /// Up to this many pairs the readable report lists every pair.
 pub const PAIR_TABLE_LIMIT: usize = 20;
@@ -53,8 +54,13 @@ is scaled: both files and --tcp must use one length unit (a UR controller report
 metres, a tracker usually millimetres); a warning says so when the two point sets \
 differ in size by more than a factor 1.5.
 
+Units: --unit (mm, m, um, in) or a `# unit: ...` line in either file declares the \
+length unit of both files and --tcp; the two files must not declare different \
+ones. PAIRS.csv then starts with the same `# unit:` line, which `framereg register` \
+reads.
+
 PAIRS.csv is written atomically with the header src_x,src_y,src_z,dst_x,dst_y,dst_z \
-and every number in its shortest round-trip form, so `framereg register` reads back \
+(after a `name` column with --names: the station ids) and every number in its shortest round-trip form, so `framereg register` reads back \
 exactly the computed values. A readable summary (and the pairs, up to 20) goes to \
 standard output, or one JSON object with --json; warnings go to standard error as \
 `warning: ...` lines and into the JSON.";
@@ -109,26 +115,19 @@ pub struct PairsArgs {
     /// Print one JSON object instead of the readable summary.
     #[arg(long)]
     pub json: bool,
+
+    /// Write a `name` column: each pair's station id (`pose_1`, `pose_2`, ...
+    /// when the files have no ids), which `register` shows in every message.
+    #[arg(long)]
+    pub names: bool,
+
+    #[command(flatten)]
+    pub unit: UnitArgs,
 }
 
 /// `--tcp x,y,z`, every number finite.
 fn parse_tcp(text: &str) -> Result<Vector3, String> {
     parse_tcp_offset(text).map_err(|e| e.to_string())
-}
-
-/// The point-pair CSV that `framereg register` reads: the header
-/// `src_x,src_y,src_z,dst_x,dst_y,dst_z` and one line per pair, every number in
-/// its shortest round-trip form (`{}` of `f64`), so reading it back gives the
-/// same bits.
-pub fn pairs_csv(pairs: &[PointPair]) -> String {
-    let mut out = PAIR_COLUMNS.join(",");
-    out.push('\n');
-    for pair in pairs {
-        let (s, t) = (pair.source, pair.target);
-        // Writing to a String cannot fail.
-        let _ = writeln!(out, "{},{},{},{},{},{}", s.x, s.y, s.z, t.x, t.y, t.z);
-    }
-    out
 }
 
 #[derive(Debug, Serialize)]
@@ -183,7 +182,19 @@ pub fn run(args: &PairsArgs) -> Result<(), CliError> {
         warnings.push(warning);
     }
 
-    let csv = pairs_csv(&pairs.point_pairs());
+    let unit = poses_unit(args, &robot_name, &robot_text, &world_name, &world_text)?;
+    warnings.extend(extent_warning(unit, &pairs.point_pairs()));
+    let names: Option<Vec<String>> = args.names.then(|| {
+        (0..pairs.pairs.len())
+            .map(|k| {
+                pairs.pairs[k]
+                    .id
+                    .clone()
+                    .unwrap_or_else(|| format!("pose_{}", k + 1))
+            })
+            .collect()
+    });
+    let csv = named_pairs_csv(&pairs.point_pairs(), names.as_deref(), unit);
     warn(&warnings);
     write_atomically(&args.output, csv.as_bytes())?;
     if args.json {
@@ -216,9 +227,39 @@ pub fn run(args: &PairsArgs) -> Result<(), CliError> {
             &robot_name,
             &world_name,
             &args.output,
+            unit,
             &warnings,
         ))
     }
+}
+
+/// The unit of the poses and points: --unit, or the `# unit:` line of either
+/// file; the two files must not declare different units.
+fn poses_unit(
+    args: &PairsArgs,
+    robot_name: &str,
+    robot_text: &str,
+    world_name: &str,
+    world_text: &str,
+) -> Result<Option<LengthUnit>, CliError> {
+    let robot = declared_unit_in_text(robot_name, robot_text)?;
+    let world = declared_unit_in_text(world_name, world_text)?;
+    if let (Some(r), Some(w)) = (robot, world)
+        && r.unit != w.unit
+    {
+        return Err(CliError::input(
+            Location::line(world_name, w.line),
+            format!(
+                "the world points are in {} but the robot poses ({robot_name}, line {}) in {}; \
+                 a rigid registration needs one unit: convert one file",
+                w.unit, r.line, r.unit
+            ),
+        ));
+    }
+    let flag = args.unit.unit();
+    let from_robot = resolve(flag, robot, robot_name)?;
+    let from_world = resolve(flag, world, world_name)?;
+    Ok(from_robot.or(from_world))
 }
 
 /// A warning when the poses file's header names another convention's columns
@@ -321,6 +362,7 @@ fn readable(
     robot: &str,
     world: &str,
     output: &Path,
+    unit: Option<LengthUnit>,
     warnings: &[String],
 ) -> String {
     let n = pairs.pairs.len();
@@ -333,7 +375,8 @@ fn readable(
     let tcp = pairs.tcp_offset;
     let mut out = format!(
         "{n} pair{plural} from robot poses {robot} ({convention}) and world points {world}, \
-         paired {by}\nTCP offset (flange coordinates): {}\n",
+         paired {by}\nlengths in {}\nTCP offset (flange coordinates): {}\n",
+        unit_label(unit),
         pose_values(&[tcp.x, tcp.y, tcp.z], None)
     );
     if n <= PAIR_TABLE_LIMIT {
@@ -378,7 +421,7 @@ mod tests {
     #[test]
     fn csv_round_trips_every_bit() {
         let pair = PointPair::from_arrays([0.1 + 0.2, -0.0, 1e-300], [1e21, -2.5, 1.0 / 3.0]);
-        let text = pairs_csv(&[pair]);
+        let text = named_pairs_csv(&[pair], None, None);
         let line = text.lines().nth(1).unwrap();
         let values: Vec<f64> = line.split(',').map(|v| v.parse().unwrap()).collect();
         let expected: [f64; 6] = [0.1 + 0.2, -0.0, 1e-300, 1e21, -2.5, 1.0 / 3.0];
