@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use clap::Args;
 use serde::Serialize;
 
-use framereg::core::{Matrix3, Point3, Vector3};
+use framereg::core::{LengthUnit, Matrix3, Point3, Vector3, unit_label};
 use framereg::pose::{Pose, PoseConvention};
 use framereg_acquire::AcquireError;
 use framereg_acquire::contact::{
@@ -18,13 +18,14 @@ use framereg_acquire::noise::SensorNoise;
 use framereg_acquire::plane::ContactPlane;
 use framereg_acquire::wrench::{WrenchSample, parse_wrench_csv};
 
-use super::args::{ConventionArg, parse_positive};
+use super::args::{ConventionArg, UnitArgs, parse_positive};
 use super::convert::describe_pose_error;
-use super::csv_input::{display_name, read_text};
+use super::csv_input::{declared_unit_in_text, display_name, read_text};
 use super::error::CliError;
-use super::output::{print, to_json, warn, warnings_section};
+use super::output::{check_files, print, to_json, warn, warnings_section, write_atomically};
 use super::registration_file::RigidTransform;
 use super::report::{Table, fixed, pose_values, rounded};
+use super::unit::resolve;
 
 /// Default per-sample force noise, newtons.
 pub const DEFAULT_FORCE_STD: f64 = 0.05;
@@ -83,6 +84,8 @@ Examples:
   framereg cop presses.csv --plane 0,0,1,12 --sensor-pose \"500, 200, 0, 0, 0, 90\"
   framereg cop presses.csv --plane 0,0,1,12 --sensor-pose 0.5,0.2,0,0,0,1.5708 --convention ur
   framereg cop presses.csv --plane 0,0,-1,-12 --json     # sensor reports the reaction
+  framereg cop presses.csv --plane 0,0,1,12 --sensor-pose \"500, 200, 0, 0, 0, 90\" -o points.csv
+  framereg pairs --robot poses.csv --convention xyzrpy --world points.csv -o pairs.csv
 
 A WRENCH.csv (a 20 N press at (30, -40) on a plate 10 mm above the sensor origin):
   t,fx,fy,fz,mx,my,mz
@@ -136,6 +139,15 @@ pub struct CopArgs {
     /// Print one JSON object instead of the readable report.
     #[arg(long)]
     pub json: bool,
+
+    /// Write the located contact points to FILE (atomically) as a world-points
+    /// file for `framereg pairs --world`: `id,x,y,z`, the id being the contact's
+    /// index, with its times and std in a comment line above it.
+    #[arg(short, long, value_name = "POINTS.csv")]
+    pub output: Option<PathBuf>,
+
+    #[command(flatten)]
+    pub unit: UnitArgs,
 }
 
 /// `--plane nx,ny,nz,d`.
@@ -233,8 +245,14 @@ pub fn run(args: &CopArgs) -> Result<(), CliError> {
         estimator = estimator.with_mounting(SensorMounting::new(*pose.as_isometry()));
     }
 
+    check_files(&[("WRENCH", &args.wrench)], args.output.as_deref())?;
     let name = display_name(&args.wrench);
     let text = read_text(&args.wrench)?;
+    let unit = resolve(
+        args.unit.unit(),
+        declared_unit_in_text(&name, &text)?,
+        &name,
+    )?;
     let samples = parse_wrench_csv(&text).map_err(|e| CliError::parse(&name, &e))?;
     let outcomes = estimator
         .estimate_all(&samples)
@@ -255,6 +273,9 @@ pub fn run(args: &CopArgs) -> Result<(), CliError> {
     }
     let warnings = warnings(&outcomes);
     warn(&warnings);
+    if let Some(path) = &args.output {
+        write_atomically(path, points_csv(&outcomes, unit).as_bytes())?;
+    }
 
     let frame = if sensor_pose.is_some() {
         PointFrame::World
@@ -288,9 +309,40 @@ pub fn run(args: &CopArgs) -> Result<(), CliError> {
         print(&to_json(&json)?)
     } else {
         print(&readable(
-            args, &name, &samples, &outcomes, frame, &warnings,
+            args, &name, &samples, &outcomes, frame, unit, &warnings,
         ))
     }
+}
+
+/// The located contacts as a world-points file `framereg pairs --world` reads:
+/// `id,x,y,z` (id = the contact's index), each after a comment with its times
+/// and std, after a `# unit:` line when the unit is declared.
+fn points_csv(outcomes: &[ContactOutcome], unit: Option<LengthUnit>) -> String {
+    let mut out = String::new();
+    if let Some(unit) = unit {
+        out.push_str(&format!("# unit: {unit}\n"));
+    }
+    out.push_str("id,x,y,z\n");
+    for outcome in outcomes {
+        if let Ok(estimate) = &outcome.result {
+            let s = &outcome.segment;
+            let (point, std) = (estimate.fit.point, estimate.fit.std());
+            out.push_str(&format!(
+                "# contact {}: t = {} s to {} s, std {} {} {}\n{},{},{},{}\n",
+                s.index,
+                s.start_time,
+                s.end_time,
+                std.x,
+                std.y,
+                std.z,
+                s.index,
+                point.x,
+                point.y,
+                point.z
+            ));
+        }
+    }
+    out
 }
 
 fn detection_json(d: &ContactDetection) -> DetectionJson {
@@ -448,6 +500,7 @@ fn readable(
     samples: &[WrenchSample],
     outcomes: &[ContactOutcome],
     frame: PointFrame,
+    unit: Option<LengthUnit>,
     warnings: &[String],
 ) -> String {
     let n = outcomes.len();
@@ -468,8 +521,9 @@ fn readable(
     let normal = args.plane.normal();
     let mut out = format!(
         "{n} contact{plural} in {file} ({} samples{span}), {located} located; points in \
-         {frame_text}, mm\n",
-        samples.len()
+         {frame_text}, lengths in {}\n",
+        samples.len(),
+        unit_label(unit)
     );
     out.push_str(&format!(
         "plane n = ({}), d = {} (sensor frame); noise per sample: force {} N, moment {} N*mm; \
