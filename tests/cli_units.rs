@@ -156,3 +156,65 @@ fn local_and_average_carry_the_unit() {
     let output = framereg(&["average", p(&a), p(&a), "--unit", "mm"]);
     assert_eq!(output.status.code(), Some(2), "{}", stderr(&output));
 }
+
+#[test]
+fn convert_and_userframe_state_the_unit() {
+    let scratch = Scratch::new("units", "convert");
+    let input = scratch.write("pairs.csv", &format!("# unit: m\n{}", csv(&metre_pairs())));
+    let cell = scratch.path("cell.json");
+    assert_success(&framereg(&[
+        "register",
+        p(&input),
+        "--json",
+        "-o",
+        p(&cell),
+    ]));
+    let pose = "0.1, 0.05, 0.02, 180, 0, 90";
+    let output = framereg(&[
+        "convert",
+        "--registration",
+        p(&cell),
+        "--pose",
+        pose,
+        "--json",
+    ]);
+    assert_success(&output);
+    assert_eq!(json(&stdout(&output))["unit"], "m");
+    let output = framereg(&[
+        "convert",
+        "--registration",
+        p(&cell),
+        "--pose",
+        pose,
+        "--unit",
+        "mm",
+    ]);
+    assert_eq!(output.status.code(), Some(2));
+    assert_mentions(&stderr(&output), &["--unit mm contradicts", "\"m\""]);
+    let output = framereg(&[
+        "userframe",
+        "--p1",
+        "0,0,0",
+        "--p2",
+        "1,0,0",
+        "--p3",
+        "0,1,0",
+        "--unit",
+        "in",
+        "--json",
+    ]);
+    assert_success(&output);
+    assert_eq!(json(&stdout(&output))["unit"], "in");
+}
+
+#[test]
+fn methods_say_which_parameters_are_lengths_in_the_unit() {
+    let output = framereg(&["methods", "--unit", "m"]);
+    assert_success(&output);
+    assert_mentions(
+        &stdout(&output),
+        &["--param threshold=VALUE [length, m]", "lengths in m"],
+    );
+    let output = framereg(&["methods"]);
+    assert_mentions(&stdout(&output), &["--param threshold=VALUE [length]"]);
+}

@@ -9,7 +9,7 @@ use framereg::core::{Isometry3, Mapping};
 use framereg::pose::{Pose, PoseConvention, PoseError};
 use framereg_fusion::FusionModel;
 
-use super::args::ConventionArg;
+use super::args::{ConventionArg, UnitArgs};
 use super::csv_input::display_name;
 use super::error::CliError;
 use super::json_input::read_json;
@@ -55,8 +55,10 @@ Conventions: xyzrpy (x,y,z,roll,pitch,yaw deg), ur (x,y,z,rx,ry,rz rotation vect
 rad), kuka (X,Y,Z,A,B,C deg), fanuc (X,Y,Z,W,P,R deg), abb (x,y,z,q1..q4 quaternion \
 w first), matrix (16 numbers, row-major).
 
-JSON: {convention, direction (\"source-to-target\" or \"target-to-source\"), input, \
-pose}, input and pose as arrays of numbers.";
+JSON: {convention, unit (--unit, else the registration file's; null when neither \
+declares one), direction (\"source-to-target\" or \"target-to-source\"), input, \
+pose}, input and pose as arrays of numbers. The pose's lengths are in the \
+registration's unit; a --unit that contradicts the file's is an error.";
 
 /// Arguments of `framereg convert`.
 #[derive(Debug, Args)]
@@ -92,11 +94,15 @@ pub struct ConvertArgs {
     /// Print a JSON object instead of the pose line.
     #[arg(long)]
     pub json: bool,
+
+    #[command(flatten)]
+    pub unit: UnitArgs,
 }
 
 #[derive(Debug, Serialize)]
 struct ConvertJson<'a> {
     convention: PoseConvention,
+    unit: Option<String>,
     direction: &'a str,
     input: Vec<f64>,
     pose: Vec<f64>,
@@ -122,9 +128,21 @@ pub fn run(args: &ConvertArgs) -> Result<(), CliError> {
     } else {
         "source-to-target"
     };
+    let mut unit = args.unit.unit().map(|unit| unit.symbol().to_string());
     let mapped = match (&args.registration, &args.model) {
         (Some(path), _) => {
             let registration = load(path)?;
+            match (&registration.file.unit, &unit) {
+                (Some(declared), Some(flag)) if declared != flag => {
+                    return Err(CliError::usage(format!(
+                        "--unit {flag} contradicts {}, whose unit is {declared:?}; the pose \
+                         must be in the registration's unit",
+                        display_name(path)
+                    )));
+                }
+                (Some(declared), None) => unit = Some(declared.clone()),
+                _ => {}
+            }
             if args.inverse {
                 registration.inverse_map_pose(pose.as_isometry())
             } else {
@@ -142,6 +160,7 @@ pub fn run(args: &ConvertArgs) -> Result<(), CliError> {
     if args.json {
         let json = ConvertJson {
             convention,
+            unit,
             direction,
             input: pose.to_values(convention),
             pose: mapped.to_values(convention),

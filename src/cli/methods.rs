@@ -4,6 +4,7 @@ use clap::Args;
 
 use framereg::estimate::registry;
 
+use super::args::UnitArgs;
 use super::error::CliError;
 use super::output::{print, to_json};
 
@@ -12,7 +13,8 @@ List every estimator `framereg register --method NAME` accepts: its name, a \
 one-line description, the fewest pairs it needs, whether it estimates a scale, \
 and its parameters (name, kind, unit, default, description) for `--param \
 KEY=VALUE`. A parameter marked [length] is in the data's length unit and must \
-change with it; the others (counts, choices, unit-free numbers) do not.";
+change with it; the others (counts, choices, unit-free numbers) do not. With \
+--unit, the length parameters are listed in that unit ([length, m]).";
 
 const AFTER_HELP: &str = "\
 Examples:
@@ -32,6 +34,9 @@ pub struct MethodsArgs {
     /// Print a JSON array instead of the readable list.
     #[arg(long)]
     pub json: bool,
+
+    #[command(flatten)]
+    pub unit: UnitArgs,
 }
 
 /// Runs `framereg methods`.
@@ -44,7 +49,13 @@ pub fn run(args: &MethodsArgs) -> Result<(), CliError> {
         return print(&to_json(&methods)?);
     }
     let width = methods.iter().map(|m| m.name.len()).max().unwrap_or(0);
+    let unit = args.unit.unit();
     let mut out = String::new();
+    if let Some(unit) = unit {
+        out.push_str(&format!(
+            "lengths in {unit}: a [length] parameter is a distance in the data's unit\n\n"
+        ));
+    }
     for method in &methods {
         out.push_str(&format!(
             "{:<width$}  {}\n",
@@ -64,7 +75,11 @@ pub fn run(args: &MethodsArgs) -> Result<(), CliError> {
         }
         for param in &method.params {
             // `[length]` (the data's length unit) or `[rad]`; else the kind of value.
-            let unit = format!(" [{}]", param.unit.as_deref().unwrap_or(param.kind.name()));
+            let kind = param.unit.as_deref().unwrap_or(param.kind.name());
+            let unit = match unit {
+                Some(unit) if param.is_length() => format!(" [{kind}, {unit}]"),
+                _ => format!(" [{kind}]"),
+            };
             out.push_str(&format!(
                 "{:<width$}  --param {}=VALUE{unit} (default {}): {}\n",
                 "", param.name, param.default, param.description

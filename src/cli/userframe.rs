@@ -7,7 +7,7 @@ use framereg::core::{Point3, RegistrationError};
 use framereg::estimators::userframe::reference_from_user_frame;
 use framereg::pose::{Pose, PoseConvention};
 
-use super::args::{ConventionArg, parse_point};
+use super::args::{ConventionArg, UnitArgs, parse_point};
 use super::error::CliError;
 use super::output::{print, to_json};
 use super::registration_file::RigidTransform;
@@ -62,11 +62,15 @@ pub struct UserframeArgs {
     /// Print a JSON object instead of the pose line.
     #[arg(long)]
     pub json: bool,
+
+    #[command(flatten)]
+    pub unit: UnitArgs,
 }
 
 #[derive(Debug, Serialize)]
 struct UserframeJson {
     convention: PoseConvention,
+    unit: Option<framereg::core::LengthUnit>,
     pose: Vec<f64>,
     reference_from_user: RigidTransform,
 }
@@ -92,6 +96,7 @@ pub fn run(args: &UserframeArgs) -> Result<(), CliError> {
     if args.json {
         let json = UserframeJson {
             convention,
+            unit: args.unit.unit(),
             pose: pose.to_values(convention),
             reference_from_user: RigidTransform::from_isometry(&frame),
         };
