@@ -62,7 +62,11 @@ fn generated() -> String {
 fn round(value: f64) -> String {
     let text = format!("{value:.3}");
     let text = text.trim_end_matches('0').trim_end_matches('.');
-    if text == "-0" { "0".to_string() } else { text.to_string() }
+    if text == "-0" {
+        "0".to_string()
+    } else {
+        text.to_string()
+    }
 }
 
 #[test]
@@ -100,7 +104,11 @@ fn the_sample_registers_near_the_truth() {
     assert!(error < 5.0, "{error} mm");
     // The walk-through's report names the seats and the unit.
     let report = stdout(&framereg(&["register", p(&sample_path())]));
-    for needle in ["lengths in mm", "long_hand_seat_3", "residual statistics (mm"] {
+    for needle in [
+        "lengths in mm",
+        "long_hand_seat_3",
+        "residual statistics (mm",
+    ] {
         assert!(report.contains(needle), "{needle:?} not in\n{report}");
     }
 }

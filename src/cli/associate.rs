@@ -19,10 +19,11 @@ use super::args::{UnitArgs, parse_finite, parse_non_negative};
 use super::csv_input::{declared_unit_in_text, display_name, read_text};
 use super::error::CliError;
 use super::output::check_files;
-use super::output::{print, to_json, warn, warnings_section, write_atomically};
+use super::output::{print, to_json, write_atomically};
 use super::pairs_output::named_pairs_csv;
 use super::report::rounded;
 use super::unit::resolve;
+use super::warnings::report_warnings;
 
 /// At most this many dropped samples get a warning line of their own; the rest
 /// are counted in one more line (and all are in the JSON).
@@ -282,7 +283,6 @@ pub fn run(args: &AssociateArgs) -> Result<(), CliError> {
     let warnings = warnings(&association, &streams);
     let names: Option<Vec<String>> = args.names.then(|| pair_names(&association, &streams));
     let csv = named_pairs_csv(&association.pairs, names.as_deref(), unit);
-    warn(&warnings);
     write_atomically(&args.output, csv.as_bytes())?;
 
     let summary = association.summary();
@@ -321,9 +321,12 @@ pub fn run(args: &AssociateArgs) -> Result<(), CliError> {
                 .collect(),
             warnings: &warnings,
         };
+        report_warnings(&warnings, None);
         print(&to_json(&json)?)
     } else {
-        print(&readable(&association, &streams, &args.output, &warnings))
+        let mut text = readable(&association, &streams, &args.output);
+        report_warnings(&warnings, Some(&mut text));
+        print(&text)
     }
 }
 
@@ -436,12 +439,7 @@ fn rate(report: &StreamReport) -> String {
     }
 }
 
-fn readable(
-    association: &Association,
-    streams: &Streams,
-    output: &std::path::Path,
-    warnings: &[String],
-) -> String {
+fn readable(association: &Association, streams: &Streams, output: &std::path::Path) -> String {
     let summary = association.summary();
     let n = summary.n_pairs;
     let plural = if n == 1 { "" } else { "s" };
@@ -501,6 +499,5 @@ fn readable(
         "pairs written to {} (source = estimate positions, destination = reference positions)\n",
         output.display()
     ));
-    out.push_str(&warnings_section(warnings));
     out
 }

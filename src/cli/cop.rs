@@ -22,10 +22,11 @@ use super::args::{ConventionArg, UnitArgs, parse_positive};
 use super::convert::describe_pose_error;
 use super::csv_input::{declared_unit_in_text, display_name, read_text};
 use super::error::CliError;
-use super::output::{check_files, print, to_json, warn, warnings_section, write_atomically};
+use super::output::{check_files, print, to_json, write_atomically};
 use super::registration_file::RigidTransform;
 use super::report::{Table, fixed, pose_values, rounded};
 use super::unit::resolve;
+use super::warnings::report_warnings;
 
 /// Default per-sample force noise, newtons.
 pub const DEFAULT_FORCE_STD: f64 = 0.05;
@@ -272,7 +273,6 @@ pub fn run(args: &CopArgs) -> Result<(), CliError> {
         )));
     }
     let warnings = warnings(&outcomes);
-    warn(&warnings);
     if let Some(path) = &args.output {
         write_atomically(path, points_csv(&outcomes, unit).as_bytes())?;
     }
@@ -306,11 +306,12 @@ pub fn run(args: &CopArgs) -> Result<(), CliError> {
             contacts: outcomes.iter().map(contact_json).collect(),
             warnings: &warnings,
         };
+        report_warnings(&warnings, None);
         print(&to_json(&json)?)
     } else {
-        print(&readable(
-            args, &name, &samples, &outcomes, frame, unit, &warnings,
-        ))
+        let mut text = readable(args, &name, &samples, &outcomes, frame, unit);
+        report_warnings(&warnings, Some(&mut text));
+        print(&text)
     }
 }
 
@@ -501,7 +502,6 @@ fn readable(
     outcomes: &[ContactOutcome],
     frame: PointFrame,
     unit: Option<LengthUnit>,
-    warnings: &[String],
 ) -> String {
     let n = outcomes.len();
     let located = outcomes.iter().filter(|o| o.result.is_ok()).count();
@@ -571,7 +571,6 @@ fn readable(
         "\n(force: mean pressing force of the samples kept; std: one standard deviation from \
          the per-sample noise model; end s with +: the log ends before lift-off)\n",
     );
-    out.push_str(&warnings_section(warnings));
     out
 }
 

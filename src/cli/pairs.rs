@@ -16,10 +16,11 @@ use framereg_acquire::tool_pose::{
 use super::args::{ConventionArg, UnitArgs};
 use super::csv_input::{declared_unit_in_text, display_name, read_text};
 use super::error::{CliError, Location};
-use super::output::{check_files, print, to_json, warn, warnings_section, write_atomically};
+use super::output::{check_files, print, to_json, write_atomically};
 use super::pairs_output::named_pairs_csv;
 use super::report::{Table, fixed, pose_values};
 use super::unit::{extent_warning, resolve};
+use super::warnings::report_warnings;
 
 /// Up to this many pairs the readable report lists every pair.
 pub const PAIR_TABLE_LIMIT: usize = 20;
@@ -195,7 +196,6 @@ pub fn run(args: &PairsArgs) -> Result<(), CliError> {
             .collect()
     });
     let csv = named_pairs_csv(&pairs.point_pairs(), names.as_deref(), unit);
-    warn(&warnings);
     write_atomically(&args.output, csv.as_bytes())?;
     if args.json {
         let json = PairsJson {
@@ -219,17 +219,19 @@ pub fn run(args: &PairsArgs) -> Result<(), CliError> {
                 .collect(),
             warnings: &warnings,
         };
+        report_warnings(&warnings, None);
         print(&to_json(&json)?)
     } else {
-        print(&readable(
+        let mut text = readable(
             &pairs,
             convention,
             &robot_name,
             &world_name,
             &args.output,
             unit,
-            &warnings,
-        ))
+        );
+        report_warnings(&warnings, Some(&mut text));
+        print(&text)
     }
 }
 
@@ -363,7 +365,6 @@ fn readable(
     world: &str,
     output: &Path,
     unit: Option<LengthUnit>,
-    warnings: &[String],
 ) -> String {
     let n = pairs.pairs.len();
     let by = match pairs.paired_by {
@@ -410,7 +411,6 @@ fn readable(
         out.push('\n');
     }
     out.push_str(&format!("pairs written to {}\n", output.display()));
-    out.push_str(&warnings_section(warnings));
     out
 }
 
