@@ -682,7 +682,7 @@ pub fn read_pairs(path: &Path, max_pairs: usize) -> Result<PairsFile, CliError> 
     let mut pairs = PairsFile::empty(&table, columns);
     let progress = Progress::start(format!("reading {name}:"), "pairs");
     while let Some(row) = stream.next_row()? {
-        if pairs.pairs.len() % 65_536 == 0 {
+        if pairs.pairs.len().is_multiple_of(65_536) {
             progress.set_position(pairs.pairs.len() as u64);
         }
         if pairs.pairs.len() >= max_pairs {
