@@ -513,7 +513,7 @@ impl RegistrationFile {
         self
     }
 
-    /// The declared unit as a [`LengthUnit`]: `Ok(None)` when undeclared, an
+    /// The declared unit as a [`LengthUnit`](crate::LengthUnit): `Ok(None)` when undeclared, an
     /// error for a unit framereg does not know.
     ///
     /// ```
