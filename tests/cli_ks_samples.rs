@@ -160,3 +160,22 @@ fn one_file_needs_two_columns_or_a_group() {
     let output = framereg(&["ks", p(&three), "--by", "sample"]);
     assert_mentions(&stderr(&output), &["no column named \"sample\""]);
 }
+
+#[test]
+fn a_declared_unit_labels_the_values() {
+    let samples = Samples::new("unit", vec![1.0, 2.0, 3.0], vec![1.5, 2.5, 3.5]);
+    let wide = samples.wide();
+    let value = ks_json(&[p(&wide), "--column", "kabsch,three_point", "--unit", "m"]);
+    assert_eq!(value["unit"], "m");
+    let value = ks_json(&[p(&wide), "--column", "kabsch,three_point"]);
+    assert!(value["unit"].is_null(), "{value}");
+    let report = stdout(&framereg(&[
+        "ks",
+        p(&wide),
+        "--column",
+        "kabsch,three_point",
+        "--unit",
+        "mm",
+    ]));
+    assert_mentions(&report, &["values in mm"]);
+}

@@ -8,6 +8,7 @@ use serde::Serialize;
 
 use framereg::stats::{Alternative, KsMode, KsResult, ks_2samp};
 
+use super::args::UnitArgs;
 use super::csv_input::{
     ColumnData, column_from_table, display_name, is_stdin, parse_table, read_column, read_text,
 };
@@ -60,7 +61,7 @@ Examples:
 The readable report prints the p-value in scientific notation below 1e-4 \
 (4.136e-92); the JSON has the full number.
 
-JSON: {statistic, pvalue, mode (\"exact\" or \"asymp\", the method actually used), \
+JSON: {unit (--unit, or null), statistic, pvalue, mode (\"exact\" or \"asymp\", the method actually used), \
 n_a, n_b, alternative}.";
 
 /// `--alternative` values (SciPy's names).
@@ -139,10 +140,14 @@ pub struct KsArgs {
     /// Print a JSON object instead of the readable report.
     #[arg(long)]
     pub json: bool,
+
+    #[command(flatten)]
+    pub unit: UnitArgs,
 }
 
 #[derive(Debug, Serialize)]
 struct KsJson {
+    unit: Option<framereg::core::LengthUnit>,
     statistic: f64,
     pvalue: f64,
     mode: KsMode,
@@ -172,6 +177,7 @@ pub fn run(args: &KsArgs) -> Result<(), CliError> {
     warn(&warnings);
     if args.json {
         let json = KsJson {
+            unit: args.unit.unit(),
             statistic: result.statistic,
             pvalue: result.pvalue,
             mode: result.mode,
@@ -182,9 +188,13 @@ pub fn run(args: &KsArgs) -> Result<(), CliError> {
         return print(&to_json(&json)?);
     }
     let mut out = format!(
-        "two-sample Kolmogorov-Smirnov test ({}, {} p-value)\n\n",
+        "two-sample Kolmogorov-Smirnov test ({}, {} p-value)\n",
         result.alternative, result.mode
     );
+    if let Some(unit) = args.unit.unit() {
+        out.push_str(&format!("values in {unit}\n"));
+    }
+    out.push('\n');
     let mut table = Table::new(&["sample", "file", "column", "n"])
         .left(0)
         .left(1)

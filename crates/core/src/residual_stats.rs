@@ -9,7 +9,7 @@
 //! So a user can compare `framereg register` with `evo_ape` digit for digit:
 //! on the TUM fr2_desk ORB-SLAM trajectory (2174 associated poses, `evo_ape tum
 //! -a`, evo 1.38) the six statistics of a Kabsch fit agree with evo's to 12 to
-//! 16 significant digits, the rest being the last bits in which two SE(3)
+//! 15 significant digits, the rest being the last bits in which two SE(3)
 //! alignments (Kabsch here, Umeyama there) differ.
 //!
 //! ```
