@@ -229,3 +229,29 @@ fn the_reader_stops_at_max_pairs_and_refuses_binary_input() {
         );
     }
 }
+
+#[test]
+fn pairs_switched_off_by_weight_are_listed_as_left_out() {
+    let scratch = Scratch::new("names", "weight0");
+    let mut text = String::from("name,src_x,src_y,src_z,dst_x,dst_y,dst_z,weight\n");
+    for (k, pair) in exact_pairs().iter().enumerate() {
+        let (s, t) = (pair.source, pair.target);
+        text.push_str(&format!(
+            "seat_{k},{},{},{},{},{},{},1\n",
+            s.x, s.y, s.z, t.x, t.y, t.z
+        ));
+    }
+    text.push_str("junk,1,2,3,4,5,6,0\n");
+    let input = scratch.write("pairs.csv", &text);
+    let output = framereg(&["register", p(&input)]);
+    assert_success(&output);
+    assert_mentions(
+        &stdout(&output),
+        &["left out (weight 0): 1 pair of 6: pair 5 \"junk\" (line 7)"],
+    );
+    assert!(
+        !stdout(&output).contains("rejected:"),
+        "{}",
+        stdout(&output)
+    );
+}

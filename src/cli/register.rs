@@ -565,7 +565,14 @@ fn readable_report(
         out.push_str(&residual_stats_block(&stats, fitted, label, places));
     }
     if let Some(inliers) = &registration.inliers {
-        out.push_str(&rejected_pairs(inliers, |index| input.describe_pair(index)));
+        let what = if registration.weights.is_some() {
+            "rejected"
+        } else {
+            "left out (weight 0)"
+        };
+        out.push_str(&rejected_pairs(inliers, what, |index| {
+            input.describe_pair(index)
+        }));
     }
     if n <= RESIDUAL_TABLE_LIMIT {
         let mut header = vec!["pair".to_string()];

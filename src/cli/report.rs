@@ -61,9 +61,10 @@ pub fn residual_stats_block(
     )
 }
 
-/// "rejected: 3 pairs: pair 2 \"s2\" (line 4), ..." naming the first
-/// [`REJECTED_NAMED`] and counting the rest; nothing when none is rejected.
-pub fn rejected_pairs(inliers: &[bool], describe: impl Fn(usize) -> String) -> String {
+/// "rejected: 3 pairs of 40: pair 2 \"s2\" (line 4), ..." (`what` is
+/// "rejected" or e.g. "left out (weight 0)") naming the first
+/// [`REJECTED_NAMED`] and counting the rest; nothing when none is left out.
+pub fn rejected_pairs(inliers: &[bool], what: &str, describe: impl Fn(usize) -> String) -> String {
     let rejected: Vec<usize> = (0..inliers.len()).filter(|&i| !inliers[i]).collect();
     if rejected.is_empty() {
         return String::new();
@@ -81,7 +82,7 @@ pub fn rejected_pairs(inliers: &[bool], describe: impl Fn(usize) -> String) -> S
         ));
     }
     format!(
-        "\nrejected: {} pair{plural} of {}: {}\n",
+        "\n{what}: {} pair{plural} of {}: {}\n",
         rejected.len(),
         inliers.len(),
         named.join(", ")
@@ -231,16 +232,19 @@ mod tests {
     #[test]
     fn rejected_pairs_are_named_then_counted() {
         let mut inliers = vec![true; 30];
-        assert_eq!(rejected_pairs(&inliers, |i| format!("p{i}")), "");
+        assert_eq!(
+            rejected_pairs(&inliers, "rejected", |i| format!("p{i}")),
+            ""
+        );
         inliers[3] = false;
         assert_eq!(
-            rejected_pairs(&inliers, |i| format!("p{i}")),
+            rejected_pairs(&inliers, "rejected", |i| format!("p{i}")),
             "\nrejected: 1 pair of 30: p3\n"
         );
         for flag in inliers.iter_mut().skip(10).take(12) {
             *flag = false;
         }
-        let text = rejected_pairs(&inliers, |i| format!("p{i}"));
+        let text = rejected_pairs(&inliers, "rejected", |i| format!("p{i}"));
         assert!(
             text.starts_with("\nrejected: 13 pairs of 30: p3, p10, "),
             "{text}"
