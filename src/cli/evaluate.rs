@@ -11,6 +11,7 @@ use framereg::sim::scenarios::SCENARIOS;
 
 use super::error::CliError;
 use super::output::{print, to_json};
+use super::progress::Progress;
 use super::study_text::{findings, preamble, table_one};
 
 pub const LONG_ABOUT: &str = "\
@@ -115,18 +116,14 @@ pub fn study(scenario: &str, seed: Option<u64>, config: &StudyConfig) -> Result<
     Study::recorded(loaded, seed, config).map_err(cli_error)
 }
 
-/// Runs the study with a progress bar on stderr (hidden when stderr is not a
-/// terminal).
+/// Runs the study with a progress indicator on stderr (shown after a second,
+/// and only on a terminal).
 pub fn run_with_progress(study: &Study) -> StudyResults {
-    let bar = indicatif::ProgressBar::new(study.job_count() as u64);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} (robot, method)")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    let progress = Progress::start(
+        "evaluating",
+        &format!("of {} (robot, method) jobs", study.job_count()),
     );
-    bar.set_message("evaluating");
-    let results = study.run(&|done, _| bar.set_position(done as u64));
-    bar.finish_and_clear();
-    results
+    study.run(&|done, _| progress.set_position(done as u64))
 }
 
 /// Runs `framereg evaluate`.
