@@ -14,7 +14,7 @@ use super::error::CliError;
 use super::evaluate::{cli_error, run_with_progress};
 use super::output::{print, to_json};
 use super::report::{Table, fixed};
-use super::study_text::{findings, preamble, table_one};
+use super::study_text::{failures, findings, preamble, table_one};
 
 pub const LONG_ABOUT: &str = "\
 Reproduce the NIST paper (Marvel & Van Wyk) on the built-in digital twin of its \
@@ -93,15 +93,7 @@ pub fn run(args: &DemoArgs) -> Result<(), CliError> {
             improvements(&results, &robot),
         ));
     }
-    if !results.failures.is_empty() {
-        text.push_str("\nnot evaluated:\n");
-        for f in &results.failures {
-            text.push_str(&format!(
-                "  {} {}/{}: {}\n",
-                f.robot, f.case, f.method, f.reason
-            ));
-        }
-    }
+    text.push_str(&failures(&results));
     text.push_str(&format!(
         "\nreport: {}\n",
         written.folder.join("index.md").display()

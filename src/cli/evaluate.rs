@@ -12,7 +12,7 @@ use framereg::sim::scenarios::SCENARIOS;
 use super::error::CliError;
 use super::output::{print, to_json};
 use super::progress::Progress;
-use super::study_text::{findings, preamble, table_one};
+use super::study_text::{failures, findings, preamble, table_one};
 
 pub const LONG_ABOUT: &str = "\
 Evaluate registration methods the way the NIST paper (Marvel & Van Wyk) does: for \
@@ -163,15 +163,7 @@ pub fn summary(results: &StudyResults, folder: Option<&Path>) -> String {
             findings(results, &robot)
         ));
     }
-    if !results.failures.is_empty() {
-        text.push_str("\nnot evaluated:\n");
-        for f in &results.failures {
-            text.push_str(&format!(
-                "  {} {}/{}: {}\n",
-                f.robot, f.case, f.method, f.reason
-            ));
-        }
-    }
+    text.push_str(&failures(results));
     if let Some(folder) = folder {
         text.push_str(&format!(
             "\nreport: {}\n",

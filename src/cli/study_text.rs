@@ -114,3 +114,18 @@ pub fn findings(results: &StudyResults, robot: &str) -> String {
     }
     text
 }
+
+/// The results that could not be evaluated, one line each (empty when none).
+pub fn failures(results: &StudyResults) -> String {
+    if results.failures.is_empty() {
+        return String::new();
+    }
+    let mut text = String::from("\nnot evaluated:\n");
+    for f in &results.failures {
+        text.push_str(&format!(
+            "  {} {}/{}: {}\n",
+            f.robot, f.case, f.method, f.reason
+        ));
+    }
+    text
+}

@@ -244,6 +244,32 @@ fn selected_cases(robot: &RobotInputs, wanted: &[String]) -> Vec<(String, Option
     }
 }
 
+/// What a fit of one case gives: the mapping or why not, and the warnings.
+type Fitted = (Result<SharedMapping, String>, Vec<String>);
+
+/// Runs `fit` on each case the method runs on, a missing case recorded as such.
+fn each_case(
+    robot: &RobotInputs,
+    wanted: &[String],
+    fit: impl Fn(&[PointPair]) -> Fitted,
+) -> Vec<Outcome> {
+    selected_cases(robot, wanted)
+        .into_iter()
+        .map(|(case, pairs)| {
+            let Some(pairs) = pairs else {
+                return missing(case);
+            };
+            let (mapping, warnings) = fit(&pairs);
+            Outcome {
+                case,
+                n_pairs: pairs.len(),
+                mapping,
+                warnings,
+            }
+        })
+        .collect()
+}
+
 fn missing(case: String) -> Outcome {
     Outcome {
         mapping: Err(format!("the scenario has no case {case:?} for this robot")),
@@ -296,21 +322,11 @@ impl StudyMethod for EstimatorMethod {
     }
 
     fn register(&self, robot: &RobotInputs) -> Vec<Outcome> {
-        selected_cases(robot, &self.cases)
-            .into_iter()
-            .map(|(case, pairs)| {
-                let Some(pairs) = pairs else {
-                    return missing(case);
-                };
-                let outcome = estimate(self.estimator.as_ref(), &pairs, robot.seed);
-                Outcome {
-                    case,
-                    n_pairs: pairs.len(),
-                    warnings: outcome.as_ref().map(warnings_of).unwrap_or_default(),
-                    mapping: outcome.map(|r| Box::new(r) as SharedMapping),
-                }
-            })
-            .collect()
+        each_case(robot, &self.cases, |pairs| {
+            let outcome = estimate(self.estimator.as_ref(), pairs, robot.seed);
+            let warnings = outcome.as_ref().map(warnings_of).unwrap_or_default();
+            (outcome.map(|r| Box::new(r) as SharedMapping), warnings)
+        })
     }
 }
 
@@ -399,28 +415,16 @@ impl StudyMethod for LocalMethod {
     }
 
     fn register(&self, robot: &RobotInputs) -> Vec<Outcome> {
-        selected_cases(robot, &self.cases)
-            .into_iter()
-            .map(|(case, pairs)| {
-                let Some(pairs) = pairs else {
-                    return missing(case);
-                };
-                let problem = Problem::new(&pairs).with_seed(robot.seed);
-                let model =
-                    LocalRegistrations::fit(&problem, self.estimator.as_ref(), &self.config);
-                Outcome {
-                    case,
-                    n_pairs: pairs.len(),
-                    warnings: model
-                        .as_ref()
-                        .map(|m| m.warnings().iter().map(ToString::to_string).collect())
-                        .unwrap_or_default(),
-                    mapping: model
-                        .map(|m| Box::new(m) as SharedMapping)
-                        .map_err(|e| e.to_string()),
+        each_case(robot, &self.cases, |pairs| {
+            let problem = Problem::new(pairs).with_seed(robot.seed);
+            match LocalRegistrations::fit(&problem, self.estimator.as_ref(), &self.config) {
+                Ok(model) => {
+                    let warnings = model.warnings().iter().map(ToString::to_string).collect();
+                    (Ok(Box::new(model) as SharedMapping), warnings)
                 }
-            })
-            .collect()
+                Err(error) => (Err(error.to_string()), Vec::new()),
+            }
+        })
     }
 }
 
@@ -448,28 +452,17 @@ impl StudyMethod for FieldMethod {
     }
 
     fn register(&self, robot: &RobotInputs) -> Vec<Outcome> {
-        selected_cases(robot, &self.cases)
-            .into_iter()
-            .map(|(case, pairs)| {
-                let Some(pairs) = pairs else {
-                    return missing(case);
-                };
-                let problem = Problem::new(&pairs).with_seed(robot.seed);
-                let estimator = self.estimator.as_ref();
-                let mapping = match &self.fitter {
-                    FieldFitter::Gp(config) => ErrorFieldModel::fit(&problem, estimator, config)
-                        .map(|m| Box::new(m) as SharedMapping),
-                    FieldFitter::Tps(config) => ErrorFieldModel::fit(&problem, estimator, config)
-                        .map(|m| Box::new(m) as SharedMapping),
-                };
-                Outcome {
-                    case,
-                    n_pairs: pairs.len(),
-                    warnings: Vec::new(),
-                    mapping: mapping.map_err(|e| e.to_string()),
-                }
-            })
-            .collect()
+        each_case(robot, &self.cases, |pairs| {
+            let problem = Problem::new(pairs).with_seed(robot.seed);
+            let estimator = self.estimator.as_ref();
+            let mapping = match &self.fitter {
+                FieldFitter::Gp(config) => ErrorFieldModel::fit(&problem, estimator, config)
+                    .map(|m| Box::new(m) as SharedMapping),
+                FieldFitter::Tps(config) => ErrorFieldModel::fit(&problem, estimator, config)
+                    .map(|m| Box::new(m) as SharedMapping),
+            };
+            (mapping.map_err(|e| e.to_string()), Vec::new())
+        })
     }
 }
 
@@ -491,31 +484,18 @@ impl StudyMethod for RecentreMethod {
     }
 
     fn register(&self, robot: &RobotInputs) -> Vec<Outcome> {
-        selected_cases(robot, &self.cases)
-            .into_iter()
-            .map(|(case, pairs)| {
-                let Some(pairs) = pairs else {
-                    return missing(case);
-                };
-                let outcome = estimate(self.estimator.as_ref(), &pairs, robot.seed);
-                let warnings = outcome.as_ref().map(warnings_of).unwrap_or_default();
-                let mapping = outcome.and_then(|global| {
-                    if robot.seats.is_empty() {
-                        return Err(
-                            "the robot has no verification seats to re-centre at".to_string()
-                        );
-                    }
-                    SeatCorrections::new(&global, &robot.seats, &self.config)
-                        .map(|m| Box::new(m) as SharedMapping)
-                        .map_err(|e| e.to_string())
-                });
-                Outcome {
-                    case,
-                    n_pairs: pairs.len(),
-                    warnings,
-                    mapping,
+        each_case(robot, &self.cases, |pairs| {
+            let outcome = estimate(self.estimator.as_ref(), pairs, robot.seed);
+            let warnings = outcome.as_ref().map(warnings_of).unwrap_or_default();
+            let mapping = outcome.and_then(|global| {
+                if robot.seats.is_empty() {
+                    return Err("the robot has no verification seats to re-centre at".to_string());
                 }
-            })
-            .collect()
+                SeatCorrections::new(&global, &robot.seats, &self.config)
+                    .map(|m| Box::new(m) as SharedMapping)
+                    .map_err(|e| e.to_string())
+            });
+            (mapping, warnings)
+        })
     }
 }
