@@ -71,7 +71,9 @@ fn against_distance(results: &StudyResults, robot: &str, quantity: Quantity) -> 
         .collect();
     let all = series.iter().flat_map(|(_, p)| p.iter());
     let (x_max, y_max) = all.fold((0.0f64, 0.0f64), |(x, y), p| (x.max(p.0), y.max(p.1)));
-    if !(x_max > 0.0 && y_max > 0.0) {
+    if x_max.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
+        || y_max.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
+    {
         return Err("nothing to plot".into());
     }
     let (what, axis) = match quantity {
@@ -129,7 +131,7 @@ fn site_bars(results: &StudyResults, robot: &str) -> Drawn {
         .iter()
         .flat_map(|r| r.sites.iter().map(|s| s.translation_error))
         .fold(0.0f64, f64::max);
-    if n_sites == 0 || !(y_max > 0.0) {
+    if n_sites == 0 || y_max.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
         return Err("nothing to plot".into());
     }
     let width = 0.8 / own.len() as f64;
@@ -208,7 +210,7 @@ fn heat_map(map: &ErrorMap, unit: &str) -> Drawn {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
             (a.min(v), b.max(v))
         });
-    if values.is_empty() || !(hi >= lo) || map.x.len() < 2 || map.y.len() < 2 {
+    if values.is_empty() || hi < lo || map.x.len() < 2 || map.y.len() < 2 {
         return Err("nothing to plot".into());
     }
     let (dx, dy) = (map.x[1] - map.x[0], map.y[1] - map.y[0]);
