@@ -54,3 +54,73 @@ pub fn published(robot: &str, case: &str) -> Option<PublishedRow> {
         .find(|row| row.robot == robot && row.case == case)
         .copied()
 }
+
+/// One verification seat of Tables II–III: the Long Hand registration's
+/// self-reported errors at the seat, per robot.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PublishedSeat {
+    /// The seat, 1-based, in the paper's order.
+    pub seat: usize,
+    /// Its distance from the world origin, mm.
+    pub distance_mm: f64,
+    /// R1: translation error (mm) and rotation error (degrees).
+    pub r1: [f64; 2],
+    /// R2: translation error (mm) and rotation error (degrees).
+    pub r2: [f64; 2],
+}
+
+/// Tables II–III of the paper (the Long Hand registrations).
+pub const TABLES_II_III: [PublishedSeat; 6] = [
+    PublishedSeat {
+        seat: 1,
+        distance_mm: 403.24,
+        r1: [2.27, 0.82],
+        r2: [0.57, 0.25],
+    },
+    PublishedSeat {
+        seat: 2,
+        distance_mm: 778.68,
+        r1: [4.56, 0.86],
+        r2: [1.40, 0.97],
+    },
+    PublishedSeat {
+        seat: 3,
+        distance_mm: 1241.26,
+        r1: [15.89, 0.61],
+        r2: [3.13, 0.48],
+    },
+    PublishedSeat {
+        seat: 4,
+        distance_mm: 1249.54,
+        r1: [24.11, 0.39],
+        r2: [2.83, 0.37],
+    },
+    PublishedSeat {
+        seat: 5,
+        distance_mm: 795.75,
+        r1: [16.30, 0.55],
+        r2: [1.40, 0.90],
+    },
+    PublishedSeat {
+        seat: 6,
+        distance_mm: 428.05,
+        r1: [9.09, 0.87],
+        r2: [1.03, 0.91],
+    },
+];
+
+/// The published Long Hand errors of `robot` (`"R1"`, `"R2"`) at seat `seat`:
+/// translation (mm) and rotation (degrees).
+///
+/// ```
+/// let [t, r] = framereg_bench::evaluation::paper_table::published_seat("R1", 4).unwrap();
+/// assert_eq!((t, r), (24.11, 0.39));
+/// ```
+pub fn published_seat(robot: &str, seat: usize) -> Option<[f64; 2]> {
+    let row = TABLES_II_III.iter().find(|row| row.seat == seat)?;
+    match robot {
+        "R1" => Some(row.r1),
+        "R2" => Some(row.r2),
+        _ => None,
+    }
+}

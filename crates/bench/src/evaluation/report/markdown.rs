@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 
 use crate::evaluation::measure::Measurement;
-use crate::evaluation::paper_table::published;
+use crate::evaluation::paper_table::{published, published_seat};
 use crate::evaluation::results::{CaseResult, Correlation, KsComparison, StudyResults};
 
 use super::csv::{SEATS_FILE, SITES_FILE};
@@ -167,15 +167,22 @@ fn seats(results: &StudyResults, robot: &str) -> String {
     else {
         return "No verification seats.\n".to_string();
     };
+    let with_paper = results.scenario == "paper" && result.key() == "long-hand/three-point";
     let mut text = format!(
         "Under `{}` (every result's seats are in `{SEATS_FILE}`):\n\n\
-         | seat | distance, {unit} | self-reported translation, {unit} | measured translation, {unit} | self-reported rotation, deg | measured rotation, deg |\n\
-         |---|---|---|---|---|---|\n",
-        result.key()
+         | seat | distance, {unit} | self-reported translation, {unit} | measured translation, {unit} | self-reported rotation, deg | measured rotation, deg |{}\n\
+         |---|---|---|---|---|---|{}\n",
+        result.key(),
+        if with_paper {
+            " paper (Tables II–III): translation, rotation |"
+        } else {
+            ""
+        },
+        if with_paper { "---|" } else { "" },
     );
     let optional = |v: Option<f64>| v.map_or_else(|| "n/a".to_string(), |v| fixed(v, 3));
     for seat in &result.seats {
-        let _ = writeln!(
+        let _ = write!(
             text,
             "| {} | {} | {} | {} | {} | {} |",
             seat.seat,
@@ -185,6 +192,15 @@ fn seats(results: &StudyResults, robot: &str) -> String {
             fixed(seat.reported_rotation_error_deg, 3),
             optional(seat.measured_rotation_error_deg)
         );
+        if with_paper {
+            match published_seat(robot, seat.seat) {
+                Some([t, r]) => {
+                    let _ = write!(text, " {t:.2}, {r:.2} |");
+                }
+                None => text.push_str(" |"),
+            }
+        }
+        text.push('\n');
     }
     text
 }
