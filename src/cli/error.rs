@@ -109,6 +109,14 @@ pub enum CliError {
         /// Why.
         source: std::io::Error,
     },
+    /// An output that is not a regular file (a device, a FIFO) failed while
+    /// being written in place: part of the output may have reached it.
+    WriteInPlace {
+        /// The output as named.
+        path: PathBuf,
+        /// Why (ENOSPC on `/dev/full`, EPIPE on a FIFO whose reader left, ...).
+        source: std::io::Error,
+    },
     /// Bad content in an input file, with its location.
     Input {
         /// Where.
@@ -145,6 +153,14 @@ impl CliError {
     /// A write error on `path`.
     pub fn write(path: &Path, source: std::io::Error) -> Self {
         Self::Write {
+            path: path.to_path_buf(),
+            source,
+        }
+    }
+
+    /// A write error on `path`, a device or FIFO written in place.
+    pub fn write_in_place(path: &Path, source: std::io::Error) -> Self {
+        Self::WriteInPlace {
             path: path.to_path_buf(),
             source,
         }
@@ -208,6 +224,12 @@ impl fmt::Display for CliError {
                     path.display()
                 )
             }
+            Self::WriteInPlace { path, source } => write!(
+                f,
+                "cannot write {}: {source} (not a regular file, so it was written in place \
+                 and may hold part of the output)",
+                path.display()
+            ),
             Self::Input { location, message } => write!(f, "{location}: {message}"),
         }
     }
@@ -240,7 +262,9 @@ impl From<FusionError> for CliError {
 impl std::error::Error for CliError {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match self {
-            Self::Read { source, .. } | Self::Write { source, .. } => Some(source),
+            Self::Read { source, .. }
+            | Self::Write { source, .. }
+            | Self::WriteInPlace { source, .. } => Some(source),
             _ => None,
         }
     }

@@ -9,6 +9,7 @@ pub mod cop;
 pub mod csv_input;
 pub mod demo;
 pub mod error;
+pub mod file_output;
 pub mod json_input;
 pub mod ks;
 pub mod local;
@@ -18,6 +19,7 @@ pub mod pairs;
 pub mod register;
 pub mod registration_file;
 pub mod report;
+pub mod signals;
 pub mod simulate;
 pub mod userframe;
 

@@ -1,20 +1,15 @@
-//! Output: JSON rendering, standard output, and atomic file writes.
-//!
-//! Files named with `-o` are written atomically: the content goes to a hidden
-//! temporary file in the same directory, is flushed to disk, and is then renamed
-//! over the destination. A failure at any step removes the temporary file, so the
-//! destination either keeps its old content (or does not exist) or has the whole
-//! new content — never half of it.
+//! Output: JSON rendering, standard output and warnings. Files named with `-o`
+//! are written by [`write_atomically`] (see [`file_output`](super::file_output)):
+//! never half-written, links followed, devices written in place.
 
-use std::fs::{self, File, OpenOptions};
 use std::io::{self, Write};
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::path::Path;
 
 use serde::Serialize;
 
 use super::csv_input::is_stdin;
 use super::error::CliError;
+pub use super::file_output::write_atomically;
 
 /// Renders `value` as pretty-printed JSON with a final newline.
 ///
@@ -106,100 +101,4 @@ pub fn check_files(inputs: &[(&str, &Path)], output: Option<&Path>) -> Result<()
         }
     }
     Ok(())
-}
-
-/// Writes `contents` to `path` atomically (temporary file in the same directory,
-/// then rename).
-///
-/// # Errors
-/// Any I/O failure; the destination is then untouched and no temporary file is
-/// left behind.
-pub fn write_atomically(path: &Path, contents: &[u8]) -> Result<(), CliError> {
-    let temporary = temporary_path(path).map_err(|e| CliError::write(path, e))?;
-    let result = write_then_rename(&temporary, path, contents);
-    if result.is_err() {
-        let _ = fs::remove_file(&temporary);
-    }
-    result.map_err(|e| CliError::write(path, e))
-}
-
-fn write_then_rename(temporary: &Path, path: &Path, contents: &[u8]) -> io::Result<()> {
-    let mut file: File = OpenOptions::new()
-        .write(true)
-        .create_new(true)
-        .open(temporary)?;
-    file.write_all(contents)?;
-    file.sync_all()?;
-    drop(file);
-    fs::rename(temporary, path)
-}
-
-/// A fresh hidden file name next to `path`: `.NAME.tmp-PID-N`.
-fn temporary_path(path: &Path) -> io::Result<PathBuf> {
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
-    let file_name = path.file_name().ok_or_else(|| {
-        io::Error::new(
-            io::ErrorKind::InvalidInput,
-            "the output path does not name a file",
-        )
-    })?;
-    if path.is_dir() {
-        return Err(io::Error::new(
-            io::ErrorKind::InvalidInput,
-            "the output path is a directory",
-        ));
-    }
-    let mut name = std::ffi::OsString::from(".");
-    name.push(file_name);
-    name.push(format!(
-        ".tmp-{}-{}",
-        std::process::id(),
-        COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
-    Ok(path.with_file_name(name))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn scratch_dir(tag: &str) -> PathBuf {
-        let dir = std::env::temp_dir().join(format!(
-            "framereg-output-{tag}-{}-{:?}",
-            std::process::id(),
-            std::thread::current().id()
-        ));
-        let _ = fs::remove_dir_all(&dir);
-        fs::create_dir_all(&dir).unwrap();
-        dir
-    }
-
-    #[test]
-    fn atomic_write_replaces_and_leaves_no_temporary() {
-        let dir = scratch_dir("replace");
-        let path = dir.join("out.json");
-        write_atomically(&path, b"first").unwrap();
-        write_atomically(&path, b"second").unwrap();
-        assert_eq!(fs::read(&path).unwrap(), b"second");
-        assert_eq!(fs::read_dir(&dir).unwrap().count(), 1);
-        fs::remove_dir_all(&dir).unwrap();
-    }
-
-    #[test]
-    fn atomic_write_into_missing_directory_fails_cleanly() {
-        let dir = scratch_dir("missing");
-        let path = dir.join("no-such-dir").join("out.json");
-        let error = write_atomically(&path, b"x").unwrap_err();
-        assert!(error.to_string().contains("no file was written"), "{error}");
-        assert!(!path.exists());
-        assert_eq!(fs::read_dir(&dir).unwrap().count(), 0);
-        fs::remove_dir_all(&dir).unwrap();
-    }
-
-    #[test]
-    fn writing_onto_a_directory_fails() {
-        let dir = scratch_dir("isdir");
-        assert!(write_atomically(&dir, b"x").is_err());
-        fs::remove_dir_all(&dir).unwrap();
-    }
 }
