@@ -949,10 +949,12 @@ fn pairs_with_tcp_in_two_conventions() {
     }
 }
 
+/// Issue 17: a header that names another convention's columns is an error (read
+/// by position it would give wrong poses); before, it was a warning.
 #[test]
-fn pairs_warns_about_a_header_of_another_convention_and_units() {
-    let scratch = Scratch::new("cli-acquire", "pairs-warn");
-    // UR poses in metres, read as xyzrpy; the tracker in millimetres.
+fn pairs_refuses_a_header_of_another_convention() {
+    let scratch = Scratch::new("cli-acquire", "pairs-other-header");
+    // UR poses, read as xyzrpy.
     let robot = scratch.write(
         "ur.csv",
         "x,y,z,rx,ry,rz\n0,0,0.1,3.14159,0,0\n0.15,0,0.1,3.14159,0,0\n0,0.15,0.1,3.14159,0,0\n",
@@ -969,18 +971,51 @@ fn pairs_warns_about_a_header_of_another_convention_and_units() {
         p(&world),
         "-o",
         p(&out),
+    ]);
+    assert_eq!(output.status.code(), Some(1), "{}", stderr(&output));
+    assert_mentions(
+        &stderr(&output),
+        &[
+            "ur.csv, line 1",
+            "x,y,z,roll,pitch,yaw",
+            "names the ur columns",
+            "--convention ur",
+        ],
+    );
+    assert!(!out.exists());
+}
+
+#[test]
+fn pairs_warns_about_units() {
+    let scratch = Scratch::new("cli-acquire", "pairs-warn");
+    // UR poses in metres; the tracker in millimetres.
+    let robot = scratch.write(
+        "ur.csv",
+        "x,y,z,rx,ry,rz\n0,0,0.1,3.14159,0,0\n0.15,0,0.1,3.14159,0,0\n0,0.15,0.1,3.14159,0,0\n",
+    );
+    let world = scratch.write("world.csv", "500,0,0\n650,0,0\n500,150,0\n");
+    let out = scratch.path("pairs.csv");
+    let output = framereg(&[
+        "pairs",
+        "--robot",
+        p(&robot),
+        "--convention",
+        "ur",
+        "--world",
+        p(&world),
+        "-o",
+        p(&out),
         "--json",
     ]);
     assert_success(&output);
     let warnings = warning_lines(&output);
-    assert_eq!(warnings.len(), 2, "{warnings:?}");
-    assert!(warnings[0].contains("names the ur columns"), "{warnings:?}");
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
     assert!(
-        warnings[1].contains("metres and millimetres"),
+        warnings[0].contains("metres and millimetres"),
         "{warnings:?}"
     );
     let value = json(&stdout(&output));
-    assert_eq!(value["warnings"].as_array().unwrap().len(), 2);
+    assert_eq!(value["warnings"].as_array().unwrap().len(), 1);
     assert!(out.exists());
 }
 

@@ -1,6 +1,7 @@
 //! Argument types shared by several subcommands.
 
 use clap::ValueEnum;
+use framereg_core::quote;
 
 use framereg::pose::{PoseConvention, parse_values};
 
@@ -45,7 +46,8 @@ pub fn parse_param(text: &str) -> Result<(String, String), String> {
             Ok((key.trim().to_string(), value.trim().to_string()))
         }
         _ => Err(format!(
-            "expected KEY=VALUE (e.g. threshold=2.5), got {text:?}"
+            "expected KEY=VALUE (e.g. threshold=2.5), got {}",
+            quote::field(text)
         )),
     }
 }
@@ -55,17 +57,19 @@ pub fn parse_param(text: &str) -> Result<(String, String), String> {
 /// # Errors
 /// A message naming the bad field, a wrong count, or a non-finite value.
 pub fn parse_point(text: &str) -> Result<[f64; 3], String> {
-    let values = parse_values(text).map_err(|e| format!("{e} in {text:?}"))?;
+    let values = parse_values(text).map_err(|e| format!("{e} in {}", quote::field(text)))?;
     let [x, y, z] = values[..] else {
         return Err(format!(
-            "expected three numbers x,y,z, got {} in {text:?}",
-            values.len()
+            "expected three numbers x,y,z, got {} in {}",
+            values.len(),
+            quote::field(text)
         ));
     };
     if let Some(bad) = [x, y, z].iter().position(|v| !v.is_finite()) {
         return Err(format!(
-            "coordinate {} of {text:?} is not finite",
-            ["x", "y", "z"][bad]
+            "coordinate {} of {} is not finite",
+            ["x", "y", "z"][bad],
+            quote::field(text)
         ));
     }
     Ok([x, y, z])
@@ -79,11 +83,11 @@ pub fn parse_finite(text: &str) -> Result<f64, String> {
     let value: f64 = text
         .trim()
         .parse()
-        .map_err(|_| format!("{text:?} is not a number"))?;
+        .map_err(|_| format!("{} is not a number", quote::field(text)))?;
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(format!("{text:?} is not finite"))
+        Err(format!("{} is not finite", quote::field(text)))
     }
 }
 
@@ -96,7 +100,7 @@ pub fn parse_non_negative(text: &str) -> Result<f64, String> {
     if value >= 0.0 {
         Ok(value)
     } else {
-        Err(format!("must be >= 0, got {text}"))
+        Err(format!("must be >= 0, got {}", quote::field(text)))
     }
 }
 
@@ -110,7 +114,7 @@ pub fn parse_positive(text: &str) -> Result<f64, String> {
     if value > 0.0 {
         Ok(value)
     } else {
-        Err(format!("must be > 0, got {text}"))
+        Err(format!("must be > 0, got {}", quote::field(text)))
     }
 }
 

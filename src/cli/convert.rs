@@ -1,5 +1,6 @@
 //! `framereg convert`: map a pose through a registration file.
 
+use framereg_core::quote;
 use std::path::{Path, PathBuf};
 
 use clap::{ArgGroup, Args};
@@ -185,13 +186,17 @@ pub fn describe_pose_error(error: &PoseError, convention: PoseConvention) -> Str
             format!("{} is empty", field(*index))
         }
         PoseError::NotANumber { field: index, text } => {
-            format!("{} is not a number: {text:?}", field(*index))
+            format!("{} is not a number: {}", field(*index), quote::field(text))
         }
         PoseError::NonFinite {
             field: index,
             value,
         } => {
-            format!("{} is not finite ({value})", field(*index))
+            format!(
+                "{} is not finite ({})",
+                field(*index),
+                quote::number(*value)
+            )
         }
         other => other.to_string(),
     }

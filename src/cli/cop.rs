@@ -1,6 +1,7 @@
 //! `framereg cop`: contact points on a known plate from a force/torque sensor
 //! log (centre of pressure), each with its standard deviation.
 
+use framereg_core::quote;
 use std::path::PathBuf;
 
 use clap::Args;
@@ -44,7 +45,7 @@ centre of pressure, the paper's Eqs 14-15), with its standard deviation.
 WRENCH.csv holds one sample a line, t,fx,fy,fz,mx,my,mz: seconds, newtons, and \
 moments in N*mm about the sensor origin in sensor axes, comma-separated, with an \
 optional header (a header naming all seven columns selects them by name, in any \
-order), `#` comments and blank lines. Times must increase. Lengths come out in \
+order; one naming none is a label; one naming only some is an error), `#` comments and blank lines. Times must increase. Lengths come out in \
 the moments' length unit: N*mm gives millimetres (multiply N*m moments by 1000 \
 first, or give every length in metres).
 
@@ -218,7 +219,8 @@ pub fn run(args: &CopArgs) -> Result<(), CliError> {
     let sensor_pose = match &args.sensor_pose {
         Some(text) => Some(Pose::parse(convention, text).map_err(|e| {
             CliError::usage(format!(
-                "--sensor-pose {text:?}: {} ({convention}: {})",
+                "--sensor-pose {}: {} ({convention}: {})",
+                quote::field(text),
                 describe_pose_error(&e, convention),
                 convention.field_names().join(", ")
             ))

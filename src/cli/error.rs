@@ -6,6 +6,7 @@
 //! and failed estimates, [`EXIT_USAGE`] for a command line that cannot be acted on
 //! (clap's own usage errors exit with the same status).
 
+use framereg_core::quote;
 use std::fmt;
 use std::path::{Path, PathBuf};
 
@@ -83,7 +84,7 @@ impl fmt::Display for Location {
             if name.is_empty() {
                 write!(f, ", column {column}")?;
             } else {
-                write!(f, ", column {column} ({name})")?;
+                write!(f, ", column {column} ({})", quote::name(name))?;
             }
         }
         Ok(())

@@ -5,6 +5,7 @@
 
 use std::path::Path;
 
+use framereg_core::quote;
 use serde::de::DeserializeOwned;
 
 use super::csv_input::{display_name, read_text};
@@ -29,6 +30,6 @@ pub fn read_json<T: DeserializeOwned>(path: &Path, what: &str) -> Result<T, CliE
         let message = error.to_string();
         let suffix = format!(" at line {} column {}", error.line(), error.column());
         let message = message.strip_suffix(&suffix).unwrap_or(&message);
-        CliError::input(location, format!("not {what}: {message}"))
+        CliError::input(location, format!("not {what}: {}", quote::message(message)))
     })
 }

@@ -1,6 +1,7 @@
 //! `framereg local`: local registrations (one per zone of the work cell) from a
 //! CSV file of point pairs, written as a model file for `framereg convert --model`.
 
+use framereg_core::quote;
 use std::path::PathBuf;
 
 use clap::Args;
@@ -80,8 +81,12 @@ pub struct LocalArgs {
 }
 
 fn parse_zones(text: &str) -> Result<ZoneCount, String> {
-    text.parse::<ZoneCount>()
-        .map_err(|_| format!("expected `auto` or a whole number >= 1, got {text:?}"))
+    text.parse::<ZoneCount>().map_err(|_| {
+        format!(
+            "expected `auto` or a whole number >= 1, got {}",
+            quote::field(text)
+        )
+    })
 }
 
 #[derive(Debug, Serialize)]

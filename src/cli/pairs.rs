@@ -10,13 +10,14 @@ use serde::Serialize;
 
 use framereg::core::{Point3, PointPair, Vector3};
 use framereg::pose::PoseConvention;
+use framereg_acquire::ParseErrorKind;
 use framereg_acquire::tool_pose::{
     PairedBy, RobotPoses, ToolPairs, WorldPoints, pair_tool_points, parse_tcp_offset,
 };
 
 use super::args::ConventionArg;
 use super::csv_input::{PAIR_COLUMNS, display_name, read_text};
-use super::error::CliError;
+use super::error::{CliError, Location};
 use super::output::{check_files, print, to_json, warn, warnings_section, write_atomically};
 use super::report::{Table, fixed, pose_values};
 
@@ -38,9 +39,10 @@ point x,y,z a line (a laser tracker, a motion-capture marker, a probed seat ...)
 Both are comma-separated, with an optional header line, `#` comments and blank \
 lines. A header that names every column (the convention's field names, e.g. \
 x,y,z,rx,ry,rz for ur or X,Y,Z,A,B,C for kuka; x,y,z for points; any case, any \
-order) selects the columns by name and may name an `id` column; any other header is \
-a label and the columns are taken by position. Without a header by name, a line with \
-one field more than needed starts with its id.
+order) selects the columns by name and may name an `id` column; a header that names \
+none of them is a label and the columns are taken by position; a header that names \
+some but not all (or one twice) is an error listing the expected columns. Without a \
+header by name, a line with one field more than needed starts with its id.
 
 Pairing: when both files have ids, poses and points are paired by id (in the \
 poses file's order) and every id must appear in both files; otherwise they are \
@@ -168,17 +170,23 @@ pub fn run(args: &PairsArgs) -> Result<(), CliError> {
     let world_name = display_name(&args.world);
     let robot_text = read_text(&args.robot)?;
     let world_text = read_text(&args.world)?;
-    let robot =
-        RobotPoses::parse(convention, &robot_text).map_err(|e| CliError::parse(&robot_name, &e))?;
+    let robot = RobotPoses::parse(convention, &robot_text).map_err(|e| {
+        match header_hint(&robot_text, convention, &robot_name) {
+            Some(hint) if matches!(e.kind, ParseErrorKind::HeaderMissingColumns { .. }) => {
+                CliError::input(
+                    Location::from_parse_error(&robot_name, &e),
+                    format!("{}; {hint}", e.kind),
+                )
+            }
+            _ => CliError::parse(&robot_name, &e),
+        }
+    })?;
     let world = WorldPoints::parse(&world_text).map_err(|e| CliError::parse(&world_name, &e))?;
     let tcp = args.tcp.unwrap_or_else(Vector3::zeros);
     let pairs = pair_tool_points(&robot, &world, &tcp)
         .map_err(|e| CliError::acquire_in(&format!("{robot_name} and {world_name}"), e))?;
 
     let mut warnings = Vec::new();
-    if let Some(warning) = header_warning(&robot_text, convention, &robot_name) {
-        warnings.push(warning);
-    }
     if let Some(warning) = spread_warning(&pairs.point_pairs(), &robot_name, &world_name) {
         warnings.push(warning);
     }
@@ -221,9 +229,10 @@ pub fn run(args: &PairsArgs) -> Result<(), CliError> {
     }
 }
 
-/// A warning when the poses file's header names another convention's columns
-/// exactly (the columns are then read by position in --convention).
-fn header_warning(text: &str, convention: PoseConvention, file: &str) -> Option<String> {
+/// A hint for the error on a poses file whose header names another
+/// convention's columns exactly (reading them by position in --convention
+/// would give wrong poses).
+fn header_hint(text: &str, convention: PoseConvention, file: &str) -> Option<String> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let first = text
         .lines()
@@ -264,9 +273,8 @@ fn header_warning(text: &str, convention: PoseConvention, file: &str) -> Option<
         .into_iter()
         .find(|&c| !same(c, convention) && names_of(c) == header)?;
     Some(format!(
-        "the header of {file} names the {other} columns ({}), but --convention is {convention}: \
-         the columns were read by position as {}; pass --convention {other} if the poses are \
-         {other} poses",
+        "the header of {file} names the {other} columns ({}), but --convention is {convention} \
+         ({}); pass --convention {other} if the poses are {other} poses",
         other.field_names().join(","),
         convention.field_names().join(",")
     ))
@@ -389,15 +397,15 @@ mod tests {
     }
 
     #[test]
-    fn header_of_another_convention_is_flagged() {
+    fn header_of_another_convention_gets_a_hint() {
         let ur = "id,x,y,z,rx,ry,rz\n1,0,0,0,0,0,0\n";
-        let w = header_warning(ur, PoseConvention::Xyzrpy, "p.csv").unwrap();
+        let w = header_hint(ur, PoseConvention::Xyzrpy, "p.csv").unwrap();
         assert!(w.contains("names the ur columns"), "{w}");
-        assert!(header_warning(ur, PoseConvention::Ur, "p.csv").is_none());
+        assert!(header_hint(ur, PoseConvention::Ur, "p.csv").is_none());
         let fanuc = "X,Y,Z,W,P,R\n0,0,0,0,0,0\n";
-        assert!(header_warning(fanuc, PoseConvention::Xyzrpy, "p.csv").is_none());
-        assert!(header_warning("0,0,0,0,0,0\n", PoseConvention::Kuka, "p.csv").is_none());
-        assert!(header_warning("a,b,c,d,e,f\n0,0,0,0,0,0\n", PoseConvention::Kuka, "p").is_none());
+        assert!(header_hint(fanuc, PoseConvention::Xyzrpy, "p.csv").is_none());
+        assert!(header_hint("0,0,0,0,0,0\n", PoseConvention::Kuka, "p.csv").is_none());
+        assert!(header_hint("a,b,c,d,e,f\n0,0,0,0,0,0\n", PoseConvention::Kuka, "p").is_none());
     }
 
     #[test]

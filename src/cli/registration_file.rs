@@ -9,6 +9,7 @@
 
 use std::path::Path;
 
+use framereg::core::quote;
 use framereg::core::{Isometry3, RegistrationFile, RegistrationFileError, Translation3};
 
 use super::csv_input::{display_name, read_text};
@@ -48,9 +49,12 @@ pub fn located(name: &str, error: &RegistrationFileError) -> CliError {
             } else {
                 Location::file(name)
             };
-            CliError::input(location, format!("not a registration file: {message}"))
+            CliError::input(
+                location,
+                format!("not a registration file: {}", quote::message(message)),
+            )
         }
-        other => CliError::input(Location::file(name), other.to_string()),
+        other => CliError::input(Location::file(name), quote::message(&other.to_string())),
     }
 }
 

@@ -9,6 +9,7 @@
 use std::fmt;
 
 use framereg_core::pose::PoseError;
+use framereg_core::quote;
 use serde::{Deserialize, Serialize};
 
 /// Which of two associated streams a finding is about.
@@ -76,6 +77,22 @@ pub enum ParseErrorKind {
         /// The time on this line.
         time: f64,
     },
+    /// A header that names some of the expected columns but not all of them:
+    /// neither a header by name nor a plain label row, so the columns cannot be
+    /// taken by position safely (two swapped columns would be read silently).
+    HeaderMissingColumns {
+        /// Every column the format expects, in its order.
+        expected: Vec<String>,
+        /// The expected columns the header does not name.
+        missing: Vec<String>,
+    },
+    /// A header that names one expected column twice.
+    HeaderRepeatsColumn {
+        /// The column's name as the format spells it.
+        name: String,
+        /// The 1-based column where it first appears.
+        first_column: usize,
+    },
     /// The same id appears on two lines.
     DuplicateId {
         /// The id.
@@ -100,21 +117,48 @@ impl fmt::Display for ParseErrorKind {
                 }
                 write!(f, ", got {got}")
             }
-            ParseErrorKind::NotANumber { text } => write!(f, "not a number: {text:?}"),
-            ParseErrorKind::NonFinite { text } => write!(f, "not a finite number: {text:?}"),
+            ParseErrorKind::NotANumber { text } => {
+                write!(f, "not a number: {}", quote::field(text))
+            }
+            ParseErrorKind::NonFinite { text } => {
+                write!(f, "not a finite number: {}", quote::field(text))
+            }
             ParseErrorKind::QuaternionNorm { norm } => write!(
                 f,
-                "quaternion norm {norm} is not close to 1 (check the column order: qx qy qz qw)"
+                "quaternion norm {} is not close to 1 (check the column order: qx qy qz qw)",
+                quote::number(*norm)
             ),
             ParseErrorKind::Pose { error } => write!(f, "invalid pose: {error}"),
             ParseErrorKind::TimeNotIncreasing { previous, time } => {
                 write!(
                     f,
-                    "time {time} does not come after the previous line's {previous}"
+                    "time {} does not come after the previous line's {}",
+                    quote::number(*time),
+                    quote::number(*previous)
                 )
             }
+            ParseErrorKind::HeaderMissingColumns { expected, missing } => write!(
+                f,
+                "the header names some of the expected columns {} but not {}; name every \
+                 one (any order, any case) or none (a label row read by position)",
+                expected.join(","),
+                missing
+                    .iter()
+                    .map(|name| quote::name(name))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            ParseErrorKind::HeaderRepeatsColumn { name, first_column } => write!(
+                f,
+                "the header names column {} twice (first in column {first_column})",
+                quote::name(name)
+            ),
             ParseErrorKind::DuplicateId { id, first_line } => {
-                write!(f, "id {id:?} already used on line {first_line}")
+                write!(
+                    f,
+                    "id {} already used on line {first_line}",
+                    quote::field(id)
+                )
             }
         }
     }
@@ -224,7 +268,7 @@ impl ParseError {
         }
         if let Some(column) = self.column {
             match &self.column_name {
-                Some(name) => place.push(format!("column {column} ({name})")),
+                Some(name) => place.push(format!("column {column} ({})", quote::name(name))),
                 None => place.push(format!("column {column}")),
             }
         }
@@ -452,7 +496,7 @@ pub(crate) fn require_positive(name: &str, value: f64) -> Result<(), AcquireErro
     } else {
         Err(AcquireError::invalid_parameter(
             name,
-            format!("must be finite and > 0, got {value}"),
+            format!("must be finite and > 0, got {}", quote::number(value)),
         ))
     }
 }
@@ -464,7 +508,7 @@ pub(crate) fn require_non_negative(name: &str, value: f64) -> Result<(), Acquire
     } else {
         Err(AcquireError::invalid_parameter(
             name,
-            format!("must be finite and >= 0, got {value}"),
+            format!("must be finite and >= 0, got {}", quote::number(value)),
         ))
     }
 }
@@ -476,7 +520,7 @@ pub(crate) fn require_finite(name: &str, value: f64) -> Result<(), AcquireError>
     } else {
         Err(AcquireError::invalid_parameter(
             name,
-            format!("must be finite, got {value}"),
+            format!("must be finite, got {}", quote::number(value)),
         ))
     }
 }

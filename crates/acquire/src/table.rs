@@ -12,8 +12,11 @@
 //! - If the format allows a header, the first content line is a header when
 //!   none of its fields is a number. A header that names every expected column
 //!   (ignoring ASCII case) selects the columns by name, in any order, and a
-//!   column named `id` is the id; any other header is a label and the columns
-//!   are taken by position.
+//!   column named `id` is the id (other columns are ignored). A header that
+//!   names none of them (an `id` column aside) is a label and the columns are taken by
+//!   position. A header that names some expected columns but not all, or one
+//!   twice, is an error listing the expected columns: read by position, a header
+//!   such as `time,fx,fy,fz,my,mx,mz` would swap two columns silently.
 //! - Without a header by name the first data line fixes the layout: the
 //!   expected number of fields, or one more when ids are allowed (the first
 //!   field is then the id). Every later line must have the same count.
@@ -35,6 +38,9 @@ pub(crate) enum Separator {
 pub(crate) struct Spec<'a> {
     /// The value columns, in the order the format lists them.
     pub names: &'a [&'a str],
+    /// Other spellings of the same columns, in the same order, that a header
+    /// may use instead (FANUC's `X,Y,Z,W,P,R` for `x,y,z,roll,pitch,yaw`).
+    pub aliases: &'a [&'a [&'a str]],
     /// Whether a leading id column is accepted.
     pub allow_id: bool,
     /// Whether a header line is accepted.
@@ -151,8 +157,49 @@ pub(crate) fn parse_number(field: &str) -> Result<f64, ParseErrorKind> {
 
 fn header_layout(line: usize, fields: &[&str], spec: &Spec<'_>) -> Result<Layout, ParseError> {
     let find = |name: &str| fields.iter().position(|f| f.eq_ignore_ascii_case(name));
-    let by_name: Option<Vec<usize>> = spec.names.iter().map(|name| find(name)).collect();
     let names: Vec<String> = fields.iter().map(|f| f.to_string()).collect();
+    let expected_or_id = spec
+        .names
+        .iter()
+        .copied()
+        .chain(spec.allow_id.then_some("id"));
+    for name in expected_or_id {
+        let mut at = fields
+            .iter()
+            .enumerate()
+            .filter(|(_, f)| f.eq_ignore_ascii_case(name));
+        if let (Some((first, _)), Some((second, _))) = (at.next(), at.next()) {
+            let kind = ParseErrorKind::HeaderRepeatsColumn {
+                name: name.to_string(),
+                first_column: first + 1,
+            };
+            return Err(ParseError::at_field(line, second + 1, fields[second], kind));
+        }
+    }
+    let found: Vec<Option<usize>> = spec.names.iter().map(|name| find(name)).collect();
+    let by_name: Option<Vec<usize>> = std::iter::once(spec.names)
+        .chain(spec.aliases.iter().copied())
+        .find_map(|names| names.iter().map(|name| find(name)).collect());
+    // An `id` column alone does not make a header by name: `id,px,py,pz` is a
+    // label row.
+    let names_any = std::iter::once(spec.names)
+        .chain(spec.aliases.iter().copied())
+        .flat_map(|names| names.iter())
+        .any(|name| find(name).is_some());
+    if by_name.is_none() && names_any {
+        let missing = spec
+            .names
+            .iter()
+            .zip(&found)
+            .filter(|(_, at)| at.is_none())
+            .map(|(name, _)| name.to_string())
+            .collect();
+        let kind = ParseErrorKind::HeaderMissingColumns {
+            expected: spec.names.iter().map(|name| name.to_string()).collect(),
+            missing,
+        };
+        return Err(ParseError::at_line(line, kind));
+    }
     if let Some(values) = by_name {
         let id = if spec.allow_id { find("id") } else { None };
         return Ok(Layout {
@@ -202,12 +249,14 @@ mod tests {
 
     const XYZ: Spec<'static> = Spec {
         names: &["x", "y", "z"],
+        aliases: &[&["e", "n", "u"]],
         allow_id: true,
         allow_header: true,
         separator: Separator::Comma,
     };
     const TUM_LIKE: Spec<'static> = Spec {
         names: &["t", "a"],
+        aliases: &[],
         allow_id: false,
         allow_header: false,
         separator: Separator::Whitespace,
@@ -300,6 +349,53 @@ mod tests {
             assert_eq!(err.kind, ParseErrorKind::Empty, "{text:?}");
             assert_eq!(err.line, None);
         }
+    }
+
+    #[test]
+    fn a_header_naming_some_columns_is_an_error_listing_them() {
+        // Read by position, this header would swap y and z silently.
+        let err = read("id,x,z_mm,y\n1,2,3,4\n", &XYZ).unwrap_err();
+        assert_eq!(err.line, Some(1));
+        assert_eq!(
+            err.kind,
+            ParseErrorKind::HeaderMissingColumns {
+                expected: vec!["x".into(), "y".into(), "z".into()],
+                missing: vec!["z".into()],
+            }
+        );
+        let message = err.to_string();
+        assert!(message.contains("x,y,z"), "{message}");
+        // Only the id named: a label row, read by position.
+        let r = read("ID,a,b,c\n1,2,3,4\n", &XYZ).unwrap();
+        assert_eq!(r[0].values, [2.0, 3.0, 4.0]);
+    }
+
+    #[test]
+    fn swapped_columns_are_read_by_name() {
+        let r = read("x,z,y\n1,3,2\n", &XYZ).unwrap();
+        assert_eq!(r[0].values, [1.0, 2.0, 3.0]);
+        assert_eq!(r[0].columns, [1, 3, 2]);
+    }
+
+    #[test]
+    fn an_alias_header_is_read_by_name() {
+        let r = read("u,e,n\n3,1,2\n", &XYZ).unwrap();
+        assert_eq!(r[0].values, [1.0, 2.0, 3.0]);
+        // Mixing the two spellings names neither list completely.
+        assert!(read("x,n,u\n1,2,3\n", &XYZ).is_err());
+    }
+
+    #[test]
+    fn a_header_naming_a_column_twice_is_an_error() {
+        let err = read("x,y,z,Y\n1,2,3,4\n", &XYZ).unwrap_err();
+        assert_eq!((err.line, err.column), (Some(1), Some(4)));
+        assert_eq!(
+            err.kind,
+            ParseErrorKind::HeaderRepeatsColumn {
+                name: "y".into(),
+                first_column: 2
+            }
+        );
     }
 
     #[test]

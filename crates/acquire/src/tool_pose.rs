@@ -20,8 +20,9 @@
 //! column. `POINTS.csv`: `x,y,z` a line, the same rules. A header that names
 //! every column (the convention's field names, e.g. `x,y,z,rx,ry,rz` or
 //! `X,Y,Z,A,B,C`; `x,y,z` for points; any case, any order) selects them by name
-//! and may name an `id` column; without one, a line with one field more than
-//! needed starts with its id.
+//! and may name an `id` column; a header that names some of them but not all
+//! is an error listing them; without a header by name, a line with one field
+//! more than needed starts with its id.
 //!
 //! ## Pairing
 //! When both files have ids, poses and points are paired by id (in the order
@@ -143,7 +144,7 @@ impl RobotPoses {
     /// ```
     pub fn parse(convention: PoseConvention, text: &str) -> Result<Self, ParseError> {
         let names = convention.field_names();
-        let records = read_entries(text, names)?;
+        let records = read_entries(text, names, header_aliases(convention))?;
         let mut entries = Vec::with_capacity(records.len());
         for record in records {
             let pose = Pose::from_values(convention, &record.values).map_err(|error| {
@@ -238,7 +239,7 @@ impl WorldPoints {
     /// # Ok::<(), framereg_acquire::ParseError>(())
     /// ```
     pub fn parse(text: &str) -> Result<Self, ParseError> {
-        let records = read_entries(text, &["x", "y", "z"])?;
+        let records = read_entries(text, &["x", "y", "z"], &[])?;
         Ok(Self {
             entries: records
                 .into_iter()
@@ -448,11 +449,29 @@ pub fn pair_tool_points(
     })
 }
 
+/// The other conventions whose header names the same values in the same order:
+/// FANUC's `X,Y,Z,W,P,R` are xyzrpy's `x,y,z,roll,pitch,yaw` (both fixed X-Y-Z,
+/// `R = Rz(yaw) Ry(pitch) Rx(roll)`), so either header reads either convention.
+fn header_aliases(convention: PoseConvention) -> &'static [&'static [&'static str]] {
+    const FANUC: &[&str] = &["X", "Y", "Z", "W", "P", "R"];
+    const XYZRPY: &[&str] = &["x", "y", "z", "roll", "pitch", "yaw"];
+    match convention {
+        PoseConvention::Xyzrpy => &[FANUC],
+        PoseConvention::Fanuc => &[XYZRPY],
+        _ => &[],
+    }
+}
+
 /// Reads a CSV of `names` with optional header and ids, and checks that ids
 /// are unique.
-fn read_entries(text: &str, names: &[&str]) -> Result<Vec<Record>, ParseError> {
+fn read_entries(
+    text: &str,
+    names: &[&str],
+    aliases: &[&[&str]],
+) -> Result<Vec<Record>, ParseError> {
     let spec = Spec {
         names,
+        aliases,
         allow_id: true,
         allow_header: true,
         separator: Separator::Comma,

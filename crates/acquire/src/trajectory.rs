@@ -24,6 +24,11 @@
 //! two spaces in a row are an error there and are accepted here; it accepts
 //! timestamps in any order and quaternions of any norm, which are errors here.
 //! Lines are numbered as an editor shows them, comments included.
+//!
+//! ## No header line
+//! Both formats are fixed by position and have no header: a line of names is
+//! an error at its first field (the TUM benchmark writes its names as a `#`
+//! comment, which is skipped).
 
 use std::fmt;
 use std::str::FromStr;
@@ -31,6 +36,7 @@ use std::str::FromStr;
 use serde::{Deserialize, Serialize};
 
 use framereg_core::pose::{Pose, PoseConvention, PoseError};
+use framereg_core::quote;
 use framereg_core::{Isometry3, Point3, Translation3, UnitQuaternion};
 use nalgebra::Quaternion;
 
@@ -87,7 +93,7 @@ impl FromStr for TrajectoryFormat {
             t if t.eq_ignore_ascii_case("kitti") => Ok(TrajectoryFormat::Kitti),
             _ => Err(AcquireError::invalid_parameter(
                 "format",
-                format!("expected tum or kitti, got {s:?}"),
+                format!("expected tum or kitti, got {}", quote::field(s)),
             )),
         }
     }
@@ -187,6 +193,7 @@ impl Trajectory {
     pub fn parse_tum(text: &str) -> Result<Self, ParseError> {
         let spec = Spec {
             names: &TUM_COLUMNS,
+            aliases: &[],
             allow_id: false,
             allow_header: false,
             separator: Separator::Whitespace,
@@ -254,6 +261,7 @@ impl Trajectory {
     pub fn parse_kitti(text: &str) -> Result<Self, ParseError> {
         let spec = Spec {
             names: &KITTI_COLUMNS,
+            aliases: &[],
             allow_id: false,
             allow_header: false,
             separator: Separator::Whitespace,

@@ -203,8 +203,8 @@ pub const WRENCH_COLUMNS: [&str; 7] = ["t", "fx", "fy", "fz", "mx", "my", "mz"];
 /// Reads a wrench log: one sample a line, `t,fx,fy,fz,mx,my,mz` (seconds,
 /// newtons, newton × length unit), comma separated, with an optional header
 /// line, `#` comments and blank lines. A header that names all seven columns
-/// (any case, any order) selects them by name; any other header is taken as a
-/// label. Several contacts may follow each other in one log, separated by
+/// (any case, any order) selects them by name; one that names none of them is
+/// taken as a label; one that names only some is an error listing the seven. Several contacts may follow each other in one log, separated by
 /// lift-off ([`CopEstimator`](crate::contact::CopEstimator) finds them).
 ///
 /// # Errors
@@ -227,6 +227,7 @@ pub const WRENCH_COLUMNS: [&str; 7] = ["t", "fx", "fy", "fz", "mx", "my", "mz"];
 pub fn parse_wrench_csv(text: &str) -> Result<Vec<WrenchSample>, ParseError> {
     let spec = Spec {
         names: &WRENCH_COLUMNS,
+        aliases: &[],
         allow_id: false,
         allow_header: true,
         separator: Separator::Comma,

@@ -85,6 +85,7 @@ pub mod moments;
 pub mod pair;
 pub mod pose;
 pub mod problem;
+pub mod quote;
 pub mod reflection;
 pub mod registration;
 pub mod registration_file;

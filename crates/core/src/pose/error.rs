@@ -42,7 +42,10 @@ pub enum PoseError {
     },
     /// A field of a pose string is not a number (an empty field, e.g. between
     /// two commas, is reported with an empty `text`).
-    #[error("value at index {field} is not a number: {text:?}")]
+    #[error(
+        "value at index {field} is not a number: {}",
+        crate::quote::field(text)
+    )]
     NotANumber {
         /// 0-based index of the field.
         field: usize,
@@ -50,7 +53,7 @@ pub enum PoseError {
         text: String,
     },
     /// A value is NaN or infinite.
-    #[error("value at index {field} is not finite ({value})")]
+    #[error("value at index {field} is not finite ({})", crate::quote::number(*value))]
     NonFinite {
         /// 0-based index of the value.
         field: usize,
@@ -61,7 +64,7 @@ pub enum PoseError {
     /// A quaternion's norm is too far from 1 to be a typo-free unit
     /// quaternion: `|norm - 1| > QUATERNION_NORM_TOLERANCE`
     /// (see [`QUATERNION_NORM_TOLERANCE`](super::QUATERNION_NORM_TOLERANCE)).
-    #[error("quaternion norm {norm} is not within {tol:e} of 1", tol = QUATERNION_NORM_TOLERANCE)]
+    #[error("quaternion norm {} is not within {tol:e} of 1", crate::quote::number(*norm), tol = QUATERNION_NORM_TOLERANCE)]
     NotNormalised {
         /// The Euclidean norm of the four given components.
         norm: f64,
@@ -95,7 +98,7 @@ pub enum PoseError {
         row: [f64; 4],
     },
     /// A convention name is not one of [`PoseConvention::ALL`].
-    #[error("unknown pose convention {name:?}; expected one of: {valid}", valid = VALID_NAMES)]
+    #[error("unknown pose convention {}; expected one of: {valid}", crate::quote::field(name), valid = VALID_NAMES)]
     UnknownConvention {
         /// The name as given.
         name: String,
