@@ -42,6 +42,7 @@ use framereg_core::{Point3, PointPair};
 use crate::error::{AcquireError, Stream, require_finite, require_non_negative};
 use crate::stream::{StreamCheck, StreamReport, StreamWarning};
 use crate::trajectory::Trajectory;
+use crate::unused::UnusedIndices;
 
 /// How two streams are matched.
 ///
@@ -492,30 +493,16 @@ pub fn match_timestamps(
         (reference, estimate, offset, Stream::Reference)
     };
     let shifted: Vec<f64> = long.iter().map(|t| t + shift).collect();
-    let mut used = vec![false; long.len()];
+    let mut unused = UnusedIndices::new(long.len());
     let mut matches = Vec::new();
     let mut dropped = Vec::new();
     for (i, &t) in short.iter().enumerate() {
-        // The candidates are contiguous: |s - t| is computed as evo computes it
-        // and, rounded, still grows monotonically away from t on either side,
-        // so the first candidate is found by bisection and the scan stops at the
-        // first sample beyond the tolerance.
-        let start = shifted.partition_point(|&s| s < t && (s - t).abs() > max_diff);
-        let mut best: Option<(usize, f64)> = None;
-        let mut candidates = 0;
-        for (j, &s) in shifted.iter().enumerate().skip(start) {
-            let diff = (s - t).abs();
-            if diff > max_diff {
-                break;
-            }
-            candidates += 1;
-            if !used[j] && best.is_none_or(|(_, b)| diff < b) {
-                best = Some((j, diff));
-            }
-        }
+        let best = nearest_unused(&shifted, &mut unused, t, max_diff);
+        let candidates = best.candidates;
+        let best = best.nearest;
         match best {
-            Some((j, _)) => {
-                used[j] = true;
+            Some(j) => {
+                unused.take(j);
                 let (estimate_index, reference_index) = if walk_estimate { (i, j) } else { (j, i) };
                 let (te, tr) = (estimate[estimate_index], reference[reference_index]);
                 // The number evo's |stamps_2 - stamp_1| gives, signed as
@@ -560,13 +547,61 @@ pub fn match_timestamps(
             reference_end: reference[reference.len() - 1],
         });
     }
-    let unused = used.iter().filter(|u| !**u).count();
+    let unused = unused.count();
     Ok(TimeMatching {
         walked,
         matches,
         dropped,
         unused,
     })
+}
+
+/// The partner [`nearest_unused`] finds for one sample, and how many samples
+/// lie within the tolerance, used or not.
+struct Nearest {
+    nearest: Option<usize>,
+    candidates: usize,
+}
+
+/// The nearest unused sample of `shifted` (sorted) to `t` within `max_diff`, the
+/// earliest of equally near ones, in O(log n) plus the amortised cost of the
+/// unused set.
+///
+/// The candidates `|s − t| <= max_diff` are contiguous: `|s − t|` computed in
+/// floating point (as evo computes it) still grows monotonically away from `t`
+/// on either side, so the window is found by bisection; on each side the
+/// nearest unused sample is the unused one closest to `t`, and, of several
+/// unused samples at that same difference on the earlier side, the earliest.
+fn nearest_unused(shifted: &[f64], unused: &mut UnusedIndices, t: f64, max_diff: f64) -> Nearest {
+    let diff = |s: f64| (s - t).abs();
+    let start = shifted.partition_point(|&s| s < t && diff(s) > max_diff);
+    let split = start + shifted[start..].partition_point(|&s| s < t);
+    let end = split + shifted[split..].partition_point(|&s| diff(s) <= max_diff);
+    let candidates = end - start;
+    // Earlier side: the unused sample nearest `t`, then the earliest unused one
+    // at the same difference (equal values, or values whose differences round
+    // alike).
+    let earlier = unused.last_before(split).filter(|&j| j >= start).map(|j| {
+        let d = diff(shifted[j]);
+        let first_equal = start + shifted[start..j].partition_point(|&s| diff(s) > d);
+        // `j` itself is unused, so one is found at or before it.
+        let earliest = unused.first_at_or_after(first_equal).unwrap_or(j);
+        (earliest, d)
+    });
+    let later = unused
+        .first_at_or_after(split)
+        .filter(|&j| j < end)
+        .map(|j| (j, diff(shifted[j])));
+    let nearest = match (earlier, later) {
+        (Some((a, da)), Some((b, db))) => Some(if db < da { b } else { a }),
+        (Some((a, _)), None) => Some(a),
+        (None, Some((b, _))) => Some(b),
+        (None, None) => None,
+    };
+    Nearest {
+        nearest,
+        candidates,
+    }
 }
 
 /// The smallest `|s − t|` over a sorted, non-empty list.
@@ -726,6 +761,92 @@ mod tests {
         assert_eq!(m.walked, Stream::Reference);
         assert_eq!(indices(&m), [(0, 0), (1, 1), (2, 2)]);
         assert!(m.matches[1].time_diff.unwrap().abs() < 1e-12);
+    }
+
+    /// The quadratic scan this module used before issue 17: every sample within
+    /// the tolerance is looked at.
+    fn reference_partners(short: &[f64], shifted: &[f64], max_diff: f64) -> Vec<Option<usize>> {
+        let mut used = vec![false; shifted.len()];
+        let mut partners = Vec::new();
+        for &t in short {
+            let mut best: Option<(usize, f64)> = None;
+            for (j, &s) in shifted.iter().enumerate() {
+                let diff = (s - t).abs();
+                if diff <= max_diff && !used[j] && best.is_none_or(|(_, b)| diff < b) {
+                    best = Some((j, diff));
+                }
+            }
+            if let Some((j, _)) = best {
+                used[j] = true;
+            }
+            partners.push(best.map(|(j, _)| j));
+        }
+        partners
+    }
+
+    #[test]
+    fn the_fast_walk_agrees_with_the_quadratic_scan() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+        for case in 0..400 {
+            let n_short = rng.random_range(1..40);
+            let n_long = rng.random_range(n_short..80);
+            // Coarse stamps so that duplicates and exact ties are common.
+            let mut stamp = |n: usize, rng: &mut rand_chacha::ChaCha8Rng| {
+                let mut v: Vec<f64> = (0..n)
+                    .map(|_| rng.random_range(0..60) as f64 * 0.125)
+                    .collect();
+                v.sort_by(f64::total_cmp);
+                v
+            };
+            let short = stamp(n_short, &mut rng);
+            let long = stamp(n_long, &mut rng);
+            let max_diff = [0.0, 0.125, 0.3, 1.0, 100.0][case % 5];
+            let m = match_timestamps(&short, &long, max_diff, 0.0);
+            let expected = reference_partners(&short, &long, max_diff);
+            let Ok(m) = m else {
+                assert!(expected.iter().all(Option::is_none), "case {case}");
+                continue;
+            };
+            let mut got = vec![None; short.len()];
+            for found in &m.matches {
+                got[found.estimate_index] = Some(found.reference_index);
+            }
+            assert_eq!(
+                got, expected,
+                "case {case}: {short:?} vs {long:?}, max_diff {max_diff}"
+            );
+            let taken = expected.iter().flatten().count();
+            assert_eq!(m.unused, long.len() - taken);
+            for d in &m.dropped {
+                let within = long
+                    .iter()
+                    .filter(|s| (*s - d.time).abs() <= max_diff)
+                    .count();
+                match d.reason {
+                    DropReason::PartnersTaken { candidates } => assert_eq!(candidates, within),
+                    DropReason::NoPartnerWithinTolerance { .. } => assert_eq!(within, 0),
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn two_hundred_thousand_samples_with_a_huge_tolerance_are_fast() {
+        // Every sample is a candidate of every other: the quadratic scan took
+        // minutes here; the walk takes well under a second in release builds.
+        let n = 200_000;
+        let estimate: Vec<f64> = (0..n).map(|i| i as f64 * 0.01).collect();
+        let reference: Vec<f64> = (0..n).map(|i| i as f64 * 0.01 + 0.004).collect();
+        let started = std::time::Instant::now();
+        let m = match_timestamps(&estimate, &reference, 1e6, 0.0).unwrap();
+        assert_eq!(m.matches.len(), n);
+        assert!(
+            m.matches
+                .iter()
+                .all(|p| p.estimate_index == p.reference_index)
+        );
+        assert!(started.elapsed().as_secs() < 20, "{:?}", started.elapsed());
     }
 
     #[test]

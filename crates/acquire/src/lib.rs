@@ -117,6 +117,7 @@ pub mod stream;
 mod table;
 pub mod tool_pose;
 pub mod trajectory;
+mod unused;
 pub mod wrench;
 
 pub use error::{AcquireError, ParseError, ParseErrorKind, Stream};
