@@ -513,6 +513,23 @@ fn seats_report_errors_growing_with_distance_and_re_centre_the_registration() {
     assert!(SeatCorrections::new(&global, &[], &SeatConfig::new()).is_err());
 }
 
+/// Issue 17: `local --zones 100000` ran for ever; a count the data cannot
+/// support is refused at once, saying how many it can.
+#[test]
+fn more_zones_than_the_data_supports_are_refused_at_once() {
+    let pairs = common::registration_pairs(15, 120, 0.05);
+    let problem = Problem::new(&pairs);
+    let started = std::time::Instant::now();
+    let error = LocalRegistrations::fit(&problem, &Kabsch::new(), &fixed(100_000)).unwrap_err();
+    assert!(started.elapsed().as_secs() < 5, "{:?}", started.elapsed());
+    let message = error.to_string();
+    assert!(message.contains("at most 20"), "{message}");
+    assert!(matches!(error, FusionError::InvalidParameter { .. }));
+    // The largest supported count still fits.
+    assert!(LocalRegistrations::fit(&problem, &Kabsch::new(), &fixed(20)).is_ok());
+    assert!(LocalRegistrations::fit(&problem, &Kabsch::new(), &fixed(21)).is_err());
+}
+
 #[test]
 fn coincident_and_nearly_coincident_sources_do_not_panic() {
     let truth = common::world_from_robot();

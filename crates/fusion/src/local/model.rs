@@ -17,7 +17,8 @@ use crate::warning::Warning;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ZoneCount {
-    /// Exactly this many k-means clusters (fewer zones if some are merged).
+    /// Exactly this many k-means clusters (fewer zones if some are merged); at
+    /// most the pairs of positive weight over `min_points` (an error beyond).
     Fixed(usize),
     /// Choose among 1..=`max` by cross-validation.
     Auto {
@@ -263,7 +264,8 @@ impl LocalRegistrations {
     /// The problem's own validation error (too few pairs, a NaN and where);
     /// [`FusionError::ZoneUnfit`] when a zone cannot be fitted and may not be
     /// merged (or is the last one); [`FusionError::Clustering`];
-    /// [`FusionError::InvalidParameter`] for a bad `config`.
+    /// [`FusionError::InvalidParameter`] for a bad `config`, or a
+    /// [`ZoneCount::Fixed`] above the pairs over `min_points`.
     ///
     /// ```
     /// use framereg_core::{Isometry3, Mapping, Point3, PointPair, Problem, Vector3};
@@ -301,7 +303,23 @@ impl LocalRegistrations {
         let sub = problem.with_pairs(&pairs, weights.as_deref());
 
         let candidates: Vec<usize> = match config.zones {
-            ZoneCount::Fixed(k) => vec![k],
+            ZoneCount::Fixed(k) => {
+                // More zones than the data can give `min_points` each would only be
+                // merged away, after a k-means pass whose cost grows with k × n.
+                let most = (pairs.len() / min_points).max(1);
+                if k > most {
+                    return Err(FusionError::invalid_parameter(
+                        "zones",
+                        format!(
+                            "{k} zones of at least {min_points} pairs need {} pairs of positive \
+                             weight, and there are {}: ask for at most {most}, or `auto`",
+                            k.saturating_mul(min_points),
+                            pairs.len()
+                        ),
+                    ));
+                }
+                vec![k]
+            }
             ZoneCount::Auto { max } => {
                 // Each training fold holds (F − 1)/F of the pairs; more zones than
                 // that supports would only be merged away.
