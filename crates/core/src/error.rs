@@ -140,6 +140,21 @@ pub enum RegistrationError {
         got: usize,
     },
 
+    /// More pairs than a method accepts: its work or memory grows faster than
+    /// the pairs (the cone programs of `l1` and `minimax`), and the limit keeps
+    /// it to seconds and a few hundred megabytes.
+    #[error("{method} accepts at most {limit} point pairs, got {got}; {alternative}")]
+    TooManyPairs {
+        /// The method's registry name.
+        method: String,
+        /// The most it accepts.
+        limit: usize,
+        /// How many were given.
+        got: usize,
+        /// What to use instead.
+        alternative: String,
+    },
+
     /// Source and target point lists of different lengths.
     #[error("{source_len} source points but {target_len} target points")]
     LengthMismatch {

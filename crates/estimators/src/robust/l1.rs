@@ -15,6 +15,9 @@
 //! The result's `weights` are the reweighting that makes the L1 optimum a weighted
 //! least-squares fit, `wᵢ / max(rᵢ, ε)`, scaled so that the largest is 1: pairs far
 //! from the fit have small weights. Every pair with a positive weight is an inlier.
+//!
+//! Size limit: at most [`MAX_PAIRS`](super::socp::MAX_PAIRS) pairs (50 000);
+//! more is [`RegistrationError::TooManyPairs`], before any work is done.
 
 use framereg_core::metrics::residuals;
 use framereg_core::{Estimator, Fit, MethodReport, Problem, RegistrationError};

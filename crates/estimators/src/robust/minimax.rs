@@ -20,6 +20,9 @@
 //! the worst residual (the *support* of the fit: move one of those and the fit
 //! moves). Every pair with a positive weight is an inlier: minimax trusts them
 //! all, which is why it belongs after outlier rejection, not instead of it.
+//!
+//! Size limit: at most [`MAX_PAIRS`](super::socp::MAX_PAIRS) pairs (50 000);
+//! more is [`RegistrationError::TooManyPairs`], before any work is done.
 
 use framereg_core::{Estimator, Fit, MethodReport, Problem, RegistrationError};
 use serde::{Deserialize, Serialize};

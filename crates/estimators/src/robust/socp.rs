@@ -52,6 +52,18 @@ use framereg_core::{Isometry3, Matrix3, Point3, PointPair, Rotation3, Translatio
 
 use super::common::base_weight;
 
+/// The most pairs [`Minimax`](super::Minimax) and [`L1`](super::L1) accept;
+/// more is [`RegistrationError::TooManyPairs`](framereg_core::RegistrationError::TooManyPairs).
+///
+/// The sum-of-distances program has one cone per pair, and clarabel's interior
+/// point iterations factorise its KKT system each step: measured on this
+/// project's 2-core machine (RELIABILITY.md), `l1` on 10⁶ pairs ran over a minute
+/// and took 4 GB. At this limit both methods finish in seconds within a few
+/// hundred megabytes. For the same L1 optimum on more pairs use
+/// [`Irls`](super::Irls) with [`Kernel::L1`](super::Kernel::L1), which
+/// reweights least squares in linear time.
+pub const MAX_PAIRS: usize = 50_000;
+
 /// The parameters of [`Minimax`](super::Minimax) and [`L1`](super::L1), each with
 /// its unit and default.
 ///
@@ -589,7 +601,33 @@ pub(crate) struct Refined {
     pub source_spread: f64,
 }
 
-/// Validates `problem`, starts from Kabsch and runs [`refine`] for `objective`.
+/// [`RegistrationError::TooManyPairs`](framereg_core::RegistrationError::TooManyPairs)
+/// above [`MAX_PAIRS`].
+fn check_size(pairs: usize, objective: Objective) -> Result<(), framereg_core::RegistrationError> {
+    if pairs <= MAX_PAIRS {
+        return Ok(());
+    }
+    let (method, alternative) = match objective {
+        Objective::Sum => (
+            super::l1::NAME,
+            "irls with kernel=l1 reaches the same optimum by reweighting, in linear time",
+        ),
+        Objective::Worst => (
+            super::minimax::NAME,
+            "fit a subset (the worst residual of a tolerance check rarely needs them all), \
+             or use kabsch",
+        ),
+    };
+    Err(framereg_core::RegistrationError::TooManyPairs {
+        method: method.to_string(),
+        limit: MAX_PAIRS,
+        got: pairs,
+        alternative: alternative.to_string(),
+    })
+}
+
+/// Validates `problem`, checks its size against [`MAX_PAIRS`], starts from
+/// Kabsch and runs [`refine`] for `objective`.
 pub(crate) fn refine_problem(
     problem: &framereg_core::Problem<'_>,
     min_pairs: usize,
@@ -601,6 +639,7 @@ pub(crate) fn refine_problem(
     use framereg_core::{Fit, IterationReport, PointSetGeometry};
 
     problem.validate(min_pairs)?;
+    check_size(problem.len(), objective)?;
     let (pairs, weights) = (problem.pairs(), problem.weights());
     let moments = accumulate_moments_with(pairs, weights, Parallelism::Auto);
     let start = fit_moments(&moments);
