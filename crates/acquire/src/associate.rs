@@ -792,7 +792,7 @@ mod tests {
             let n_short = rng.random_range(1..40);
             let n_long = rng.random_range(n_short..80);
             // Coarse stamps so that duplicates and exact ties are common.
-            let mut stamp = |n: usize, rng: &mut rand_chacha::ChaCha8Rng| {
+            let stamp = |n: usize, rng: &mut rand_chacha::ChaCha8Rng| {
                 let mut v: Vec<f64> = (0..n)
                     .map(|_| rng.random_range(0..60) as f64 * 0.125)
                     .collect();

@@ -4,7 +4,7 @@
 
 use std::time::Instant;
 
-use framereg_core::{Estimator, Isometry3, Point3, PointPair, Problem, RegistrationError, Vector3};
+use framereg_core::{Isometry3, Point3, PointPair, Problem, RegistrationError, Vector3};
 use framereg_estimators::registry;
 use framereg_estimators::robust::socp::MAX_PAIRS;
 

@@ -151,6 +151,9 @@ fn every_mapping_gives_the_same_bits_on_sixteen_threads() {
     }
 }
 
+/// A fit and its answers to the queries, as text.
+type Fitting<'a> = dyn Fn() -> String + Sync + 'a;
+
 fn in_pool<T: Send>(threads: usize, work: impl FnOnce() -> T + Send) -> T {
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -164,7 +167,7 @@ fn the_rayon_fits_give_the_same_bits_with_one_two_and_eight_threads() {
     // Small, so that the cross-validations stay quick in debug builds.
     let pairs = common::registration_pairs(23, 60, 0.05);
     let queries = queries();
-    let fits: Vec<(&str, Box<dyn Fn() -> String + Sync>)> = vec![
+    let fits: Vec<(&str, Box<Fitting>)> = vec![
         (
             "local auto",
             Box::new(|| {
