@@ -275,3 +275,50 @@ fn a_symlink_output_replaces_its_target_and_stays_a_link() {
     assert!(text.starts_with("src_x,"), "{text}");
     assert!(temporaries(&scratch).is_empty(), "{:?}", scratch.files());
 }
+
+/// `-o /dev/stdout` into a pipe (the test's capture) writes the CSV there.
+#[cfg(target_os = "linux")]
+#[test]
+fn dev_stdout_into_a_pipe_gets_the_output() {
+    let scratch = Scratch::new("output", "stdout-pipe");
+    small_inputs(&scratch);
+    let out = pairs_to(&scratch, Path::new("/dev/stdout"));
+    assert_success(&out);
+    let text = common::stdout(&out);
+    assert!(
+        text.starts_with("src_x,src_y,src_z,dst_x,dst_y,dst_z\n"),
+        "{text}"
+    );
+}
+
+/// `-o /dev/stdout` with standard output redirected to a file (`>>` keeps what
+/// the file held): the file is written in place, not replaced beside it.
+#[cfg(target_os = "linux")]
+#[test]
+fn dev_stdout_redirected_to_a_file_appends_into_it() {
+    use std::os::unix::fs::MetadataExt;
+    let scratch = Scratch::new("output", "stdout-file");
+    small_inputs(&scratch);
+    let captured = scratch.write("captured.txt", OLD);
+    let inode = fs::metadata(&captured).unwrap().ino();
+    let file = fs::OpenOptions::new().append(true).open(&captured).unwrap();
+    let status = Command::new(env!("CARGO_BIN_EXE_framereg"))
+        .args(["pairs", "--convention", "ur", "--robot"])
+        .arg(scratch.path("poses.csv"))
+        .arg("--world")
+        .arg(scratch.path("points.csv"))
+        .args(["-o", "/dev/stdout"])
+        .stdout(Stdio::from(file))
+        .stderr(Stdio::null())
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let text = fs::read_to_string(&captured).unwrap();
+    assert!(text.starts_with(OLD), "{text}");
+    assert!(
+        text.contains("src_x,src_y,src_z,dst_x,dst_y,dst_z\n"),
+        "{text}"
+    );
+    assert_eq!(fs::metadata(&captured).unwrap().ino(), inode);
+    assert!(temporaries(&scratch).is_empty(), "{:?}", scratch.files());
+}

@@ -11,10 +11,13 @@
 //!   behind; its name says what it is, and it can be deleted.
 //! - **A symbolic link:** the link is followed (through every level) and the
 //!   file it points to is replaced as above; the link itself stays.
-//! - **A device, FIFO or socket** (`/dev/stdout`, `/dev/null`, a named pipe):
-//!   written in place, without a temporary file or a rename, so a device node
-//!   stays a device node; a write error such as ENOSPC from `/dev/full` is
-//!   reported.
+//! - **A device, FIFO or socket** (`/dev/null`, a named pipe, `/dev/stdout`
+//!   on a terminal or a pipe): written in place, without a temporary file or a
+//!   rename, so a device node stays a device node; a write error such as ENOSPC
+//!   from `/dev/full` is reported.
+//! - **A descriptor of the process** (`/dev/stdout`, `/dev/fd/N` or
+//!   `/proc/self/fd/N` that the shell redirected to a regular file): written in
+//!   place too, into the file as the shell opened it.
 //! - **A directory:** an error.
 
 use std::ffi::OsString;
@@ -57,19 +60,58 @@ pub fn write_atomically(path: &Path, contents: &[u8]) -> Result<(), CliError> {
     }
 }
 
-/// Follows symbolic links from `path` to what it finally names.
+/// What `path` names: the kernel's view first (it resolves `/dev/stdout` and
+/// `/proc/self/fd/N`, whose links name no path), then the link chain to the
+/// file to replace.
 fn destination(path: &Path) -> io::Result<Destination> {
+    match fs::metadata(path) {
+        Ok(metadata) if metadata.is_dir() => {
+            return Err(io::Error::new(
+                io::ErrorKind::InvalidInput,
+                "the output path is a directory",
+            ));
+        }
+        Ok(metadata) if !metadata.is_file() => {
+            return Ok(Destination::InPlace(path.to_path_buf()));
+        }
+        _ => {}
+    }
+    let resolved = follow_links(path)?;
+    // A descriptor of this process (`/dev/stdout` redirected to a file by the
+    // shell): write into it as the shell opened it, not beside it.
+    if resolved.through_descriptor {
+        return Ok(Destination::InPlace(path.to_path_buf()));
+    }
+    Ok(resolved.destination)
+}
+
+/// The end of a link chain, and whether it went through `/proc` or `/dev/fd`.
+struct Resolved {
+    destination: Destination,
+    through_descriptor: bool,
+}
+
+/// Follows symbolic links from `path` to what it finally names.
+fn follow_links(path: &Path) -> io::Result<Resolved> {
+    let mut through_descriptor = false;
     let mut current = path.to_path_buf();
+    let resolved = |destination, through_descriptor| {
+        Ok(Resolved {
+            destination,
+            through_descriptor,
+        })
+    };
     for _ in 0..=MAX_LINK_HOPS {
         let metadata = match fs::symlink_metadata(&current) {
             Ok(metadata) => metadata,
             Err(e) if e.kind() == io::ErrorKind::NotFound => {
-                return Ok(Destination::Replace(current));
+                return resolved(Destination::Replace(current), through_descriptor);
             }
             Err(e) => return Err(e),
         };
         let kind = metadata.file_type();
         if kind.is_symlink() {
+            through_descriptor |= current.starts_with("/proc") || current.starts_with("/dev/fd");
             let target = fs::read_link(&current)?;
             current = match current.parent() {
                 Some(parent) if target.is_relative() => parent.join(target),
@@ -81,9 +123,9 @@ fn destination(path: &Path) -> io::Result<Destination> {
                 "the output path is a directory",
             ));
         } else if kind.is_file() {
-            return Ok(Destination::Replace(current));
+            return resolved(Destination::Replace(current), through_descriptor);
         } else {
-            return Ok(Destination::InPlace(current));
+            return resolved(Destination::InPlace(current), through_descriptor);
         }
     }
     Err(io::Error::new(
@@ -108,9 +150,11 @@ fn replace(target: &Path, contents: &[u8]) -> io::Result<()> {
     temporary.commit(target)
 }
 
-/// Writes into an existing device or FIFO without creating anything.
+/// Writes into an existing device, FIFO or descriptor without creating
+/// anything. Appending: a descriptor the shell opened with `>>`, or one this
+/// process already wrote its report into, keeps what it holds.
 fn write_in_place(target: &Path, contents: &[u8]) -> io::Result<()> {
-    let mut file = OpenOptions::new().write(true).truncate(true).open(target)?;
+    let mut file = OpenOptions::new().append(true).open(target)?;
     file.write_all(contents)?;
     file.flush()
 }
@@ -264,6 +308,19 @@ mod tests {
         write_atomically(Path::new("/dev/null"), b"anything").unwrap();
         let kind = fs::symlink_metadata("/dev/null").unwrap().file_type();
         assert!(kind.is_char_device());
+    }
+
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn descriptors_of_the_process_are_written_in_place() {
+        assert_eq!(
+            destination(Path::new("/dev/stdout")).unwrap(),
+            Destination::InPlace(PathBuf::from("/dev/stdout"))
+        );
+        assert_eq!(
+            destination(Path::new("/dev/null")).unwrap(),
+            Destination::InPlace(PathBuf::from("/dev/null"))
+        );
     }
 
     #[test]
