@@ -225,6 +225,11 @@ fn diagnostics_json(
             "termination".to_string(),
             serde_json::json!(iteration.map(|report| report.detail.as_str())),
         );
+        // The robust methods' noise scale and inlier threshold (null for the
+        // others), where a reader looks first.
+        for key in ["robust_scale", "threshold"] {
+            object.insert(key.to_string(), serde_json::json!(extra.get(key)));
+        }
         object.insert("extra".to_string(), serde_json::json!(extra));
     }
     Ok(value)

@@ -28,6 +28,23 @@ use crate::reflection::ReflectionReport;
 /// rigid-consistency check warns.
 pub const INCONSISTENCY_WARNING: f64 = 0.01;
 
+/// A robust fit on at most this many pairs (or a tenth of them, when more), and
+/// fewer than half, is "a handful" ([`Warning::ContradictedFit`]).
+pub const HANDFUL: usize = 6;
+
+/// Whether a robust fit that kept `kept` of `usable` pairs rests on a handful
+/// of them ([`HANDFUL`]).
+///
+/// ```
+/// use framereg_core::diagnostics::rests_on_a_handful;
+/// assert!(rests_on_a_handful(4, 15));
+/// assert!(!rests_on_a_handful(5, 6));
+/// assert!(!rests_on_a_handful(300, 1000));
+/// ```
+pub fn rests_on_a_handful(kept: usize, usable: usize) -> bool {
+    kept < usable / 2 && kept <= HANDFUL.max(usable / 10)
+}
+
 /// Whether the method fits a rigid motion or a similarity (rigid plus scale):
 /// decides how distances are compared and whether unequal spreads are suspicious.
 #[non_exhaustive]
@@ -62,6 +79,29 @@ pub enum Warning {
     },
     /// The best orthogonal fit was a reflection; the proper rotation was returned.
     Reflection(ReflectionReport),
+    /// A robust method's fit rests on a handful of the pairs, which the others
+    /// contradict, or the least-squares fit of all pairs is a reflection: the
+    /// mark of a mirrored frame (a handedness or axis-sign mistake), which a
+    /// robust method would otherwise "fit" perfectly on three pairs.
+    ContradictedFit {
+        /// The pairs the robust fit kept (its inliers).
+        kept: usize,
+        /// The pairs that count (positive weight).
+        usable: usize,
+        /// The reflection the least-squares fit of every pair wanted, if any.
+        all_pairs_reflection: Option<ReflectionReport>,
+    },
+    /// A length the user gave a robust method (an inlier threshold, a noise
+    /// bound) is comparable to the spread of the points, so that it can hardly
+    /// reject anything: most likely typed in another unit.
+    ThresholdNearSpread {
+        /// The parameter, as the registry spells it (`threshold`, `noise-bound`).
+        parameter: String,
+        /// The value given (the data's unit).
+        value: f64,
+        /// The source points' RMS spread (the data's unit).
+        spread: f64,
+    },
     /// A robust method went on although a few points lie so far from the others
     /// that the whole set looks collinear ([`crate::far_points`]): without them
     /// the points span a triangle, and the method is expected to reject them.
@@ -123,6 +163,46 @@ impl fmt::Display for Warning {
                 f.write_str("; a rigid fit cannot absorb that — check the units or use umeyama")
             }
             Warning::Reflection(report) => write!(f, "{report}"),
+            Warning::ContradictedFit {
+                kept,
+                usable,
+                all_pairs_reflection,
+            } => {
+                let few = rests_on_a_handful(*kept, *usable);
+                if few {
+                    write!(
+                        f,
+                        "the robust fit rests on {kept} of {usable} pairs, which the others \
+                         contradict"
+                    )?;
+                } else {
+                    write!(f, "the robust fit kept {kept} of {usable} pairs")?;
+                }
+                match all_pairs_reflection {
+                    Some(report) => write!(
+                        f,
+                        "; the least-squares fit of all pairs is a reflection (sigma3/sigma2 = \
+                         {:.3e}): one frame is likely mirrored — check handedness, axis order \
+                         and axis signs",
+                        report.smallest_ratio
+                    ),
+                    None => f.write_str(
+                        ": a mirrored frame, mixed units or a wrong pairing would look like \
+                         this — check the frames before trusting the fit",
+                    ),
+                }
+            }
+            Warning::ThresholdNearSpread {
+                parameter,
+                value,
+                spread,
+            } => write!(
+                f,
+                "{parameter} = {value} is {:.1}% of the points' RMS spread ({spread}): it can \
+                 hardly reject an outlier — is it in the data's unit? (leave it out to take \
+                 the scale from the data)",
+                100.0 * value / spread
+            ),
             Warning::FarPoints {
                 frame,
                 pair,

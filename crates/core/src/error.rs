@@ -261,6 +261,32 @@ pub enum RegistrationError {
         required: usize,
     },
 
+    /// A consensus method drew hypotheses but could score none of them: every
+    /// minimal sample was thrown away before scoring, as too flat a triangle (a
+    /// unit-free shape test), as distances that disagree between the frames by
+    /// more than the inlier threshold, or because the minimal solver failed.
+    #[error(
+        "no hypothesis could be scored: of {hypotheses} minimal samples, {degenerate} were too \
+         flat a triangle (smallest height under {shape_tolerance:e} of the longest side), \
+         {inconsistent} had side lengths disagreeing between the frames by more than the \
+         threshold {threshold:e}, and the solver failed on {solver_failed}; the points may be \
+         nearly collinear, or the threshold too small for the noise"
+    )]
+    NoScoredHypothesis {
+        /// Minimal samples drawn.
+        hypotheses: u64,
+        /// Samples rejected as a flat triangle in either frame.
+        degenerate: u64,
+        /// Samples rejected by the rigid-invariant (side-length) check.
+        inconsistent: u64,
+        /// Samples the minimal solver could not solve.
+        solver_failed: u64,
+        /// The shape tolerance of the degeneracy test (unit-free).
+        shape_tolerance: f64,
+        /// The inlier threshold of the side-length check (the data's unit).
+        threshold: f64,
+    },
+
     /// An iterative method stopped before converging; the best estimate is kept.
     #[error("no convergence after {iterations} iterations")]
     NotConverged {

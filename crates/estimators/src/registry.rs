@@ -196,14 +196,16 @@ const ENTRIES: &[Entry] = &[
         name: crate::robust::ransac::NAME,
         description: "random sample consensus with MSAC scoring, local optimisation and a \
                       least-squares refit on the inliers (Fischler & Bolles 1981; Torr & Zisserman \
-                      2000; Chum et al. 2003): for data with gross outliers and a known noise level",
+                      2000; Chum et al. 2003): for data with gross outliers; the threshold from \
+                      the data unless given",
         params: &[
             ParamDeclaration {
                 name: "threshold",
                 kind: ParamKind::Length,
-                default: "1",
+                default: "auto",
                 description: "inlier distance: a pair is an inlier when its residual is at most \
-                              this (about 3-5 times the per-axis noise times sqrt 3)",
+                              this; `auto` takes ten robust sigmas from the data (heavy-tailed \
+                              inlier errors reach five)",
             },
             ParamDeclaration {
                 name: "confidence",
@@ -274,7 +276,10 @@ const ENTRIES: &[Entry] = &[
                 _ => Some(params.integer("seed")?),
             };
             let ransac_params = RansacParams {
-                threshold: params.number("threshold")?,
+                threshold: match params.get("threshold").trim() {
+                    text if text.eq_ignore_ascii_case("auto") => None,
+                    _ => Some(params.number("threshold")?),
+                },
                 confidence: params.number("confidence")?,
                 max_iterations: params.count("max-iterations")?,
                 seed,
@@ -297,9 +302,9 @@ const ENTRIES: &[Entry] = &[
             ParamDeclaration {
                 name: "noise-bound",
                 kind: ParamKind::Length,
-                default: "1",
+                default: "auto",
                 description: "the largest residual of an inlier; a pair is an inlier when its final \
-                              weight is at least 0.5",
+                              weight is at least 0.5; `auto` takes ten robust sigmas from the data",
             },
             ParamDeclaration {
                 name: "surrogate",
@@ -336,7 +341,10 @@ const ENTRIES: &[Entry] = &[
         ],
         build: |params| {
             let gnc_params = GncParams {
-                noise_bound: params.number("noise-bound")?,
+                noise_bound: match params.get("noise-bound").trim() {
+                    text if text.eq_ignore_ascii_case("auto") => None,
+                    _ => Some(params.number("noise-bound")?),
+                },
                 surrogate: params.choice::<Surrogate>("surrogate")?,
                 mu_factor: params.number("mu-factor")?,
                 max_iterations: params.count("max-iterations")?,
@@ -390,9 +398,16 @@ const ENTRIES: &[Entry] = &[
             ParamDeclaration {
                 name: "inlier-bound",
                 kind: ParamKind::Number,
-                default: "3.368",
+                default: "10",
                 description: "a pair is reported as an inlier when its residual is at most this \
-                              many scales",
+                              many scales (10: heavy-tailed inlier errors reach five)",
+            },
+            ParamDeclaration {
+                name: "refit",
+                kind: ParamKind::Choice,
+                default: "true",
+                description: "return the least-squares refit on the inliers (`true`) or the \
+                              M-estimate (`false`)",
             },
         ],
         build: |params| {
@@ -407,6 +422,16 @@ const ENTRIES: &[Entry] = &[
                 max_iterations: params.count("max-iterations")?,
                 tolerance: params.number("tolerance")?,
                 inlier_bound: params.number("inlier-bound")?,
+                refit: match params.get("refit").trim().to_ascii_lowercase().as_str() {
+                    "true" | "yes" | "1" => true,
+                    "false" | "no" | "0" => false,
+                    other => {
+                        return Err(RegistrationError::invalid_parameter(
+                            "refit",
+                            format!("expected `true` or `false`, got `{other}`"),
+                        ));
+                    }
+                },
             };
             Ok(Box::new(Irls::new(irls_params)?))
         },

@@ -89,6 +89,21 @@ pub(crate) fn motion(a: &Isometry3, b: &Isometry3, anchor: &Point3, spread: f64)
     angle + displacement / spread
 }
 
+/// The robust per-axis scale of the pairs in `mask` under `model`: their median
+/// residual over [`MEDIAN_RESIDUAL_PER_SIGMA`](super::irls::MEDIAN_RESIDUAL_PER_SIGMA)
+/// (0 when the mask is empty).
+pub(crate) fn inlier_scale(model: &Isometry3, pairs: &[PointPair], mask: &[bool]) -> f64 {
+    let compact = super::scoring::CompactModel::new(model);
+    let mut inside: Vec<f64> = pairs
+        .iter()
+        .zip(mask)
+        .filter(|(_, inlier)| **inlier)
+        .map(|(pair, _)| compact.squared_residual(pair).sqrt())
+        .collect();
+    framereg_core::select::upper_median_in_place(&mut inside)
+        .map_or(0.0, |median| median / super::irls::MEDIAN_RESIDUAL_PER_SIGMA)
+}
+
 /// The pairs' own weight of pair `index` (1 when unweighted).
 pub(crate) fn base_weight(weights: Option<&[f64]>, index: usize) -> f64 {
     weights.map_or(1.0, |weights| weights[index])

@@ -34,6 +34,15 @@
 //! stopping within [`GncParams::max_iterations`] is
 //! [`RegistrationError::NotConverged`] with the last estimate inside.
 //!
+//! **The noise bound** is the one given ([`GncParams::noise_bound`]; one of a
+//! tenth of the points' spread or more gets a warning), else taken from the
+//! data: ten robust σ from the best minimal-sample fits ([`scale`](super::scale),
+//! which says why ten and not a Gaussian quantile). `diagnostics.extra` reports
+//! it as `noise_bound` and `threshold`, and σ as `robust_scale`. After the fit,
+//! a fit that rests on a handful of pairs, or a least-squares fit of all pairs
+//! that wants a reflection, is warned about
+//! ([`contradiction`](super::contradiction)).
+//!
 //! A pair is an inlier when its final weight is at least 0.5 (TEASER++'s rule);
 //! the returned transform is the (weighted) least-squares refit on the inliers,
 //! so that it is exactly the fit an oracle would compute on the same set, and the
@@ -49,7 +58,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::solver::{PreparedPairs, WeightedSolver};
 
-use super::common::{base_weight, require_at_least, require_positive, require_rigid};
+use super::common::{
+    base_weight, inlier_scale, require_at_least, require_positive, require_rigid,
+};
+use super::contradiction::{contradiction, threshold_near_spread};
+use super::scale::{data_scale, source_rms_spread};
 use crate::kabsch::fit_moments;
 use crate::parallel::{Parallelism, accumulate_moments_with};
 
@@ -75,15 +88,17 @@ pub enum Surrogate {
 /// ```
 /// use framereg_estimators::robust::{GncParams, Surrogate};
 /// let params = GncParams::default().with_noise_bound(0.5).with_surrogate(Surrogate::Gm);
-/// assert_eq!((params.noise_bound, params.mu_factor), (0.5, 1.4));
+/// assert_eq!((params.noise_bound, params.mu_factor), (Some(0.5), 1.4));
+/// assert_eq!(GncParams::default().noise_bound, None); // from the data
 /// assert!(params.validate().is_ok());
 /// assert!(GncParams::default().with_mu_factor(1.0).validate().is_err());
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct GncParams {
-    /// `c̄`, the largest residual of an inlier (the data's unit, > 0). Default 1
-    /// (sub-millimetre noise on millimetre data).
-    pub noise_bound: f64,
+    /// `c̄`, the largest residual of an inlier (the data's unit, > 0). `None`
+    /// (the default) takes it from the data: ten robust σ
+    /// ([`scale`](super::scale)).
+    pub noise_bound: Option<f64>,
     /// The loss annealed towards. Default [`Surrogate::Tls`].
     pub surrogate: Surrogate,
     /// The factor `μ` changes by per step (> 1; TLS multiplies, GM divides).
@@ -102,7 +117,7 @@ pub struct GncParams {
 impl Default for GncParams {
     fn default() -> Self {
         Self {
-            noise_bound: 1.0,
+            noise_bound: None,
             surrogate: Surrogate::Tls,
             mu_factor: 1.4,
             max_iterations: 100,
@@ -116,7 +131,15 @@ impl GncParams {
     /// The same parameters with another [`noise_bound`](Self::noise_bound).
     #[must_use]
     pub fn with_noise_bound(mut self, noise_bound: f64) -> Self {
-        self.noise_bound = noise_bound;
+        self.noise_bound = Some(noise_bound);
+        self
+    }
+
+    /// The same parameters with the noise bound taken from the data (the
+    /// default).
+    #[must_use]
+    pub fn with_noise_bound_from_data(mut self) -> Self {
+        self.noise_bound = None;
         self
     }
 
@@ -160,7 +183,9 @@ impl GncParams {
     /// # Errors
     /// [`RegistrationError::InvalidParameter`] naming the first bad parameter.
     pub fn validate(&self) -> Result<(), RegistrationError> {
-        require_positive("noise-bound", self.noise_bound, "the data's length unit")?;
+        if let Some(noise_bound) = self.noise_bound {
+            require_positive("noise-bound", noise_bound, "the data's length unit")?;
+        }
         if !(self.mu_factor > 1.0 && self.mu_factor.is_finite()) {
             return Err(RegistrationError::invalid_parameter(
                 "mu-factor",
@@ -360,7 +385,20 @@ impl Estimator for Gnc {
         let weights = problem.weights();
         let n = pairs.len();
         let moments = accumulate_moments_with(pairs, weights, Parallelism::Auto);
-        let c2 = params.noise_bound * params.noise_bound;
+        let usable: Vec<usize> = (0..n).filter(|&i| base_weight(weights, i) > 0.0).collect();
+        let mut warnings = Vec::new();
+        let (noise_bound, robust_scale) = match params.noise_bound {
+            Some(bound) => {
+                let spread = source_rms_spread(pairs, &usable);
+                warnings.extend(threshold_near_spread("noise-bound", bound, spread));
+                (bound, None)
+            }
+            None => {
+                let found = data_scale(pairs, weights, problem.seed(), 0.999, 10_000, 5000)?;
+                (found.threshold, Some(found.sigma))
+            }
+        };
+        let c2 = noise_bound * noise_bound;
         let counts = |i: usize| base_weight(weights, i) > 0.0;
 
         // The least-squares start and μ₀.
@@ -508,20 +546,36 @@ impl Estimator for Gnc {
             }
         }
         let inliers = mask.iter().filter(|&&inlier| inlier).count();
+        warnings.extend(contradiction(
+            inliers,
+            usable.len(),
+            start.rotation.reflection(),
+            reflection,
+        ));
         let report = IterationReport::new(stop, termination, iterations)
             .with_inliers(inliers)
-            .with_extra("noise_bound", params.noise_bound);
+            .with_extra("noise_bound", noise_bound)
+            .with_extra("threshold", noise_bound)
+            .with_extra(
+                "robust_scale",
+                robust_scale.unwrap_or_else(|| inlier_scale(&current, pairs, &mask)),
+            )
+            .with_extra(
+                "threshold_from_data",
+                f64::from(u8::from(params.noise_bound.is_none())),
+            );
         let report = if mu.is_finite() && mu > 0.0 {
             report.with_extra("final_mu", mu)
         } else {
             report
         };
-        Ok(Fit::new(current, 1.0)
+        let fit = Fit::new(current, 1.0)
             .with_reflection(reflection)
             .with_report(MethodReport::Iterative(report))
             .with_inliers(mask)
             .with_weights(gnc_weights)
-            .with_moments(moments))
+            .with_moments(moments);
+        Ok(warnings.into_iter().fold(fit, Fit::with_warning))
     }
 }
 

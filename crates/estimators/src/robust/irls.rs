@@ -30,9 +30,25 @@
 //! `robust_outliers` example: Cauchy, Geman–McClure, Tukey and Welsch hold at
 //! 30 % and fail at 50 %; L1 holds to 80 %).
 //!
-//! The result's `weights` are the kernel weights `w(rᵢ / s)` at the final estimate
+//! The result's `weights` are the kernel weights `w(rᵢ / s)` at the M-estimate
 //! (in `[0, 1]` except for L1, whose weight `1/u` is not bounded), and its inlier
-//! mask holds the pairs with `rᵢ ≤ inlier_bound · s`.
+//! mask holds the pairs with `rᵢ ≤ inlier_bound · s`: by default ten scales, not
+//! a Gaussian quantile, because real inlier errors are heavy-tailed (see
+//! [`scale`](super::scale) for the measurements behind ten).
+//!
+//! **The reweighted least-squares step** ([`IrlsParams::refit`], on by
+//! default): the returned transform is the (weighted) least-squares fit of the
+//! pairs in the mask, the "reweighted least squares" that Rousseeuw & Leroy
+//! (1987, *Robust Regression and Outlier Detection*, §1.2 and §5.1) put after a
+//! robust fit. A redescending kernel also down-weights the good pairs of a
+//! heavy tail, and the M-estimate then differs from the fit of every inlier
+//! (1.2e-4 rad on fr2_desk ORB-SLAM with a tenth of its pairs displaced); the
+//! refit is that fit. With `refit = false` the M-estimate is returned.
+//! `diagnostics.extra` reports `robust_scale` (`s`) and `threshold`
+//! (`inlier_bound · s`); a fit that rests on a handful of pairs, or a
+//! least-squares fit of all pairs that wants a reflection, is warned about
+//! ([`contradiction`](super::contradiction)), as is a fixed scale whose
+//! threshold is a tenth of the points' spread or more.
 
 use framereg_core::{
     Diagnostics, Estimator, Fit, Isometry3, IterationReport, MethodReport, PointPair, PrefitPolicy,
@@ -45,6 +61,8 @@ use serde::{Deserialize, Serialize};
 use crate::solver::{PreparedPairs, WeightedSolver};
 
 use super::common::{base_weight, motion, require_at_least, require_positive, require_rigid};
+use super::contradiction::{contradiction, threshold_near_spread};
+use super::scale::THRESHOLD_PER_SIGMA;
 use super::kernels::Kernel;
 use super::scoring::CompactModel;
 use crate::kabsch::fit_moments;
@@ -125,8 +143,14 @@ pub struct IrlsParams {
     /// displacement over the source RMS spread; unit-free, > 0). Default 1e-10.
     pub tolerance: f64,
     /// A pair is reported as an inlier when its residual is at most this many
-    /// scales (> 0). Default 3.368 = `√χ²₃(0.99)`: 99 % of Gaussian inliers.
+    /// scales (> 0). Default 10 ([`THRESHOLD_PER_SIGMA`]): heavy-tailed inlier
+    /// errors reach five (`√χ²₃(0.99)` = 3.368 would cut into them; see
+    /// [`scale`](super::scale)).
     pub inlier_bound: f64,
+    /// Whether the transform returned is the least-squares refit on the inlier
+    /// mask (Rousseeuw & Leroy's reweighted least squares) rather than the
+    /// M-estimate. Default `true`.
+    pub refit: bool,
 }
 
 impl Default for IrlsParams {
@@ -137,7 +161,8 @@ impl Default for IrlsParams {
             scale: Scale::Mad,
             max_iterations: 100,
             tolerance: 1e-10,
-            inlier_bound: 3.368,
+            inlier_bound: THRESHOLD_PER_SIGMA,
+            refit: true,
         }
     }
 }
@@ -175,6 +200,13 @@ impl IrlsParams {
     #[must_use]
     pub fn with_tolerance(mut self, tolerance: f64) -> Self {
         self.tolerance = tolerance;
+        self
+    }
+
+    /// The same parameters with or without the final [`refit`](Self::refit).
+    #[must_use]
+    pub fn with_refit(mut self, refit: bool) -> Self {
+        self.refit = refit;
         self
     }
 
@@ -498,17 +530,51 @@ impl Estimator for Irls {
             )
         };
         let inliers = mask.iter().filter(|&&inlier| inlier).count();
+        let usable = (0..pairs.len())
+            .filter(|&i| base_weight(weights, i) > 0.0)
+            .count();
+        let mut warnings = Vec::new();
+        if let Scale::Fixed(fixed) = params.scale {
+            warnings.extend(threshold_near_spread(
+                "scale",
+                params.inlier_bound * fixed,
+                spread,
+            ));
+        }
+        warnings.extend(contradiction(
+            inliers,
+            usable,
+            start.rotation.reflection(),
+            reflection,
+        ));
+        // Reweighted least squares (Rousseeuw & Leroy 1987): the fit of the
+        // pairs in the mask.
+        let mut refitted = false;
+        if params.refit && inliers >= 3 {
+            let refit_weights: Vec<f64> = (0..pairs.len())
+                .map(|i| if mask[i] { base_weight(weights, i) } else { 0.0 })
+                .collect();
+            if let Some(fit) = self.solver.solve_weighted(pairs, Some(&refit_weights)) {
+                current = fit.target_from_source;
+                reflection = fit.reflection;
+                refitted = true;
+            }
+        }
         let report = IterationReport::new(termination, detail, iterations)
             .with_inliers(inliers)
             .with_extra("scale", scale)
+            .with_extra("robust_scale", scale)
+            .with_extra("threshold", params.inlier_bound * scale)
+            .with_extra("refit", f64::from(u8::from(refitted)))
             .with_extra("kernel_constant", constant)
             .with_extra("robust_cost", cost)
             .with_extra("last_motion", last_motion);
-        Ok(Fit::new(current, 1.0)
+        let fit = Fit::new(current, 1.0)
             .with_reflection(reflection)
             .with_report(MethodReport::Iterative(report))
             .with_inliers(mask)
             .with_weights(kernel_weights)
-            .with_moments(moments))
+            .with_moments(moments);
+        Ok(warnings.into_iter().fold(fit, Fit::with_warning))
     }
 }

@@ -76,6 +76,7 @@
 //! ```
 
 pub(crate) mod common;
+pub mod contradiction;
 pub mod gnc;
 pub mod irls;
 pub mod kernels;
@@ -85,7 +86,9 @@ pub mod l1;
 pub mod minimax;
 pub mod ransac;
 pub mod sampler;
+pub mod scale;
 pub mod scoring;
+pub mod shape;
 #[cfg(feature = "convex")]
 pub mod socp;
 

@@ -3,6 +3,12 @@
 //! enumeration for small sets.
 //!
 //! # The algorithm
+//! 0. **The threshold**: the one given ([`RansacParams::threshold`]; one of a
+//!    tenth of the points' spread or more gets a warning), else taken from the
+//!    data ([`scale`](super::scale): ten robust σ from the best minimal-sample
+//!    fits). Both are reported in `diagnostics.extra` as `threshold` and
+//!    `robust_scale` (σ: the data's, or the median inlier residual's over
+//!    1.538 when the threshold was given).
 //! 1. **Check the input** like every estimator: [`Problem::validate`] and
 //!    [`Diagnostics::prefit_robust`] on all pairs (collinear data is an error, not a
 //!    consensus problem; a set that looks collinear only because of a few far
@@ -13,10 +19,10 @@
 //!    keyed by the seed and `h` ([`sampler`](super::sampler)); with at most
 //!    [`RansacParams::exhaustive_limit`] triples it takes the `h`-th triple
 //!    instead, and every triple is tried. Before any solve a sample is rejected
-//!    when it is **degenerate** (in either frame, the triangle's smallest height,
-//!    twice its area over its longest side, is at most the threshold: such a
-//!    triangle cannot fix the rotation about its long side to better than the noise
-//!    the threshold admits) or fails the **rigid-invariant check** (a rigid motion
+//!    when it is **degenerate** (in either frame, the triangle's smallest height
+//!    is at most [`MIN_TRIANGLE_SHAPE`](super::shape::MIN_TRIANGLE_SHAPE) of its
+//!    longest side: a test of the triangle's shape, the same in every unit, see
+//!    [`shape`](super::shape)) or fails the **rigid-invariant check** (a rigid motion
 //!    keeps distances, so for three inliers `| |pᵢ − pⱼ| − |qᵢ − qⱼ| |` is at most
 //!    the threshold for each of the three sides; the test of TEASER++'s
 //!    `ScaleInliersSelector` and Open3D's edge-length checker). At 50 % outliers
@@ -64,10 +70,18 @@ use framereg_core::{
     Diagnostics, Estimator, Fit, Isometry3, IterationReport, MethodReport, PairMoments, PointPair,
     PrefitPolicy, Problem, RegistrationError, Termination,
 };
+
+use super::contradiction::{contradiction, threshold_near_spread};
+use super::scale::{data_scale, source_rms_spread};
+use super::shape::{MIN_TRIANGLE_SHAPE, is_flat_sample};
+use crate::kabsch::fit_moments;
+use crate::parallel::accumulate_moments_with;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::common::{base_weight, require_at_least, require_positive, require_rigid, subset};
+use super::common::{
+    base_weight, inlier_scale, require_at_least, require_positive, require_rigid, subset,
+};
 use super::sampler::{Xoshiro256StarStar, sample_triple, triple_from_rank, triples};
 use super::scoring::{CompactModel, MsacScore, Role, Scorer};
 use crate::parallel::Parallelism;
@@ -110,17 +124,18 @@ pub enum MinimalMethod {
 /// ```
 /// use framereg_estimators::robust::RansacParams;
 /// let params = RansacParams::default().with_threshold(0.5).with_confidence(0.99);
-/// assert_eq!((params.threshold, params.confidence, params.max_iterations), (0.5, 0.99, 10_000));
+/// assert_eq!((params.threshold, params.confidence, params.max_iterations), (Some(0.5), 0.99, 10_000));
+/// assert_eq!(RansacParams::default().threshold, None); // from the data
 /// assert!(params.validate().is_ok());
 /// assert!(RansacParams::default().with_threshold(-1.0).validate().is_err());
 /// ```
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RansacParams {
     /// Inlier distance `τ` (the data's unit): a pair is an inlier when
-    /// `|T p − q| ≤ τ`. Also the tolerance of the degeneracy and rigid-invariant
-    /// sample checks. Choose about three to five times the noise's RMS per-axis
-    /// deviation times √3. Default 1 (sub-millimetre noise on millimetre data).
-    pub threshold: f64,
+    /// `|T p − q| ≤ τ`. Also the tolerance of the rigid-invariant sample check
+    /// (the degeneracy check is unit-free). `None` (the default) takes it from
+    /// the data: ten robust σ ([`scale`](super::scale), which says why ten).
+    pub threshold: Option<f64>,
     /// The probability `p` with which the hypotheses tried include an all-inlier
     /// sample (0 < p ≤ 1; 1 runs [`max_iterations`](Self::max_iterations)
     /// hypotheses). Default 0.999.
@@ -153,7 +168,7 @@ pub struct RansacParams {
 impl Default for RansacParams {
     fn default() -> Self {
         Self {
-            threshold: 1.0,
+            threshold: None,
             confidence: 0.999,
             max_iterations: 10_000,
             seed: None,
@@ -171,7 +186,14 @@ impl RansacParams {
     /// The same parameters with another inlier [`threshold`](Self::threshold).
     #[must_use]
     pub fn with_threshold(mut self, threshold: f64) -> Self {
-        self.threshold = threshold;
+        self.threshold = Some(threshold);
+        self
+    }
+
+    /// The same parameters with the threshold taken from the data (the default).
+    #[must_use]
+    pub fn with_threshold_from_data(mut self) -> Self {
+        self.threshold = None;
         self
     }
 
@@ -244,7 +266,9 @@ impl RansacParams {
     /// # Errors
     /// [`RegistrationError::InvalidParameter`] naming the first bad parameter.
     pub fn validate(&self) -> Result<(), RegistrationError> {
-        require_positive("threshold", self.threshold, "the data's length unit")?;
+        if let Some(threshold) = self.threshold {
+            require_positive("threshold", threshold, "the data's length unit")?;
+        }
         if !(self.confidence > 0.0 && self.confidence <= 1.0) {
             return Err(RegistrationError::invalid_parameter(
                 "confidence",
@@ -448,7 +472,7 @@ impl Ransac {
 /// What one hypothesis came to.
 #[derive(Debug, Clone, Copy)]
 enum Outcome {
-    /// The sample's triangle is too flat in one frame.
+    /// The sample's triangle is too flat in one frame (a unit-free shape test).
     Degenerate,
     /// The sample's distances disagree between the frames.
     Inconsistent,
@@ -505,7 +529,7 @@ impl Ransac {
             context.pairs[usable[c]],
         ];
         let tau = context.threshold;
-        if is_degenerate(&sample, tau) {
+        if is_flat_sample(&sample) {
             return Outcome::Degenerate;
         }
         if !is_rigidly_consistent(&sample, tau) {
@@ -721,21 +745,6 @@ impl Ransac {
     }
 }
 
-/// Whether either frame's triangle has its smallest height (`|v₁ × v₂|` over the
-/// longest side) at most `tolerance`; non-finite triangles count as degenerate.
-fn is_degenerate(sample: &[PointPair; 3], tolerance: f64) -> bool {
-    let flat = |a: &framereg_core::Point3, b: &framereg_core::Point3, c: &framereg_core::Point3| {
-        let (u, v, w) = (b - a, c - a, c - b);
-        let longest_squared = u.norm_squared().max(v.norm_squared()).max(w.norm_squared());
-        let twice_area_squared = u.cross(&v).norm_squared();
-        // height² = (2·area)² / longest²; not `Greater` is also true for NaN.
-        twice_area_squared.partial_cmp(&(tolerance * tolerance * longest_squared))
-            != Some(std::cmp::Ordering::Greater)
-    };
-    let [a, b, c] = sample;
-    flat(&a.source, &b.source, &c.source) || flat(&a.target, &b.target, &c.target)
-}
-
 /// Whether the three side lengths agree between the frames to within `tolerance`.
 fn is_rigidly_consistent(sample: &[PointPair; 3], tolerance: f64) -> bool {
     let side = |i: usize, j: usize| {
@@ -832,6 +841,25 @@ impl Estimator for Ransac {
             None => (0..n).collect(),
         };
         let seed = params.seed.unwrap_or(problem.seed());
+        let spread = source_rms_spread(pairs, &usable);
+        let mut warnings = Vec::new();
+        let (threshold, data_sigma) = match params.threshold {
+            Some(threshold) => {
+                warnings.extend(threshold_near_spread("threshold", threshold, spread));
+                (threshold, None)
+            }
+            None => {
+                let found = data_scale(
+                    pairs,
+                    weights,
+                    seed,
+                    params.confidence,
+                    params.max_iterations as u64,
+                    params.exhaustive_limit,
+                )?;
+                (found.threshold, Some(found.sigma))
+            }
+        };
         let all_triples = triples(usable.len());
         let exhaustive = all_triples <= params.exhaustive_limit;
         let budget = if exhaustive {
@@ -842,8 +870,8 @@ impl Estimator for Ransac {
         let context = Context {
             pairs,
             usable: &usable,
-            scorer: Scorer::new(pairs, roles.as_deref(), params.threshold),
-            threshold: params.threshold,
+            scorer: Scorer::new(pairs, roles.as_deref(), threshold),
+            threshold,
             seed,
             exhaustive,
         };
@@ -860,9 +888,13 @@ impl Estimator for Ransac {
         } = self.search(&context, weights, budget, parallel);
 
         let Some(best) = best else {
-            return Err(RegistrationError::NoConsensus {
-                best_inliers: 0,
-                required: params.min_inliers,
+            return Err(RegistrationError::NoScoredHypothesis {
+                hypotheses: counters.hypotheses,
+                degenerate: counters.degenerate,
+                inconsistent: counters.inconsistent,
+                solver_failed: counters.solver_failed,
+                shape_tolerance: MIN_TRIANGLE_SHAPE,
+                threshold,
             });
         };
 
@@ -919,6 +951,20 @@ impl Estimator for Ransac {
                 ),
             )
         };
+        // σ: the data's, or (with a given threshold) the inliers' median
+        // residual over its Gaussian value.
+        let robust_scale = data_sigma
+            .unwrap_or_else(|| inlier_scale(&fitted.target_from_source, pairs, &fitted_mask));
+        // A mirrored frame: a handful of pairs the rest contradict, or a
+        // reflection in the least-squares fit of every pair.
+        let moments = accumulate_moments_with(pairs, weights, Parallelism::Auto);
+        let all_pairs_reflection = fit_moments(&moments).rotation.reflection();
+        warnings.extend(contradiction(
+            inlier_count,
+            usable.len(),
+            all_pairs_reflection,
+            fitted.reflection,
+        ));
         let final_weights: Vec<f64> = fitted_mask
             .iter()
             .enumerate()
@@ -943,7 +989,9 @@ impl Estimator for Ransac {
             .with_extra("local_refits", counters.local_steps as f64)
             .with_extra("refit_rounds", refit_rounds as f64)
             .with_extra("exhaustive", if exhaustive { 1.0 } else { 0.0 })
-            .with_extra("threshold", params.threshold)
+            .with_extra("threshold", threshold)
+            .with_extra("robust_scale", robust_scale)
+            .with_extra("threshold_from_data", f64::from(u8::from(data_sigma.is_some())))
             .with_extra("inlier_ratio", inlier_count as f64 / usable.len() as f64)
             .with_extra("msac_cost", final_score);
         // Unknown (no model with three inliers yet) is left out rather than infinite,
@@ -953,10 +1001,12 @@ impl Estimator for Ransac {
             (false, u64::MAX) => report,
             (false, required) => report.with_extra("required_hypotheses", required as f64),
         };
-        Ok(Fit::new(fitted.target_from_source, 1.0)
+        let fit = Fit::new(fitted.target_from_source, 1.0)
             .with_reflection(fitted.reflection)
             .with_report(MethodReport::Iterative(report))
             .with_inliers(fitted_mask)
-            .with_weights(final_weights))
+            .with_weights(final_weights)
+            .with_moments(moments);
+        Ok(warnings.into_iter().fold(fit, Fit::with_warning))
     }
 }
