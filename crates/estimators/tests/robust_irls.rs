@@ -87,7 +87,9 @@ fn the_l1_kernel_reaches_the_cone_program_optimum() {
         IrlsParams::default()
             .with_kernel(Kernel::L1)
             .with_max_iterations(2000)
-            .with_tolerance(1e-13),
+            .with_tolerance(1e-13)
+            // The M-estimate itself, not the least-squares refit on its inliers.
+            .with_refit(false),
     )
     .unwrap()
     .estimate(&data.problem())

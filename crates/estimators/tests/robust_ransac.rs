@@ -189,10 +189,22 @@ fn consensus_failures_are_typed() {
             .with_exhaustive_limit(0),
     )
     .unwrap();
-    assert!(matches!(
-        tight.estimate(&data.problem()),
-        Err(RegistrationError::NoConsensus { .. })
-    ));
+    // That is not "a consensus of 0 inliers": the error says that no sample
+    // could be scored, and why.
+    match tight.estimate(&data.problem()) {
+        Err(RegistrationError::NoScoredHypothesis {
+            hypotheses,
+            degenerate,
+            inconsistent,
+            solver_failed,
+            threshold,
+            ..
+        }) => {
+            assert_eq!(hypotheses, degenerate + inconsistent + solver_failed);
+            assert!(inconsistent > 0 && threshold == 1e-6);
+        }
+        other => panic!("expected NoScoredHypothesis, got {other:?}"),
+    }
     // More inliers required than exist.
     let data = Contaminated::new(100, 0.5, 26);
     let greedy = Ransac::new(RansacParams::default().with_min_inliers(60)).unwrap();
@@ -265,7 +277,7 @@ fn parameters_are_checked_on_construction_and_in_the_registry() {
     .unwrap();
     let debug = format!("{built:?}");
     assert!(
-        debug.contains("threshold: 0.5") && debug.contains("seed: Some(7)"),
+        debug.contains("threshold: Some(0.5)") && debug.contains("seed: Some(7)"),
         "{debug}"
     );
     assert!(

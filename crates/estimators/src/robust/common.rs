@@ -100,8 +100,9 @@ pub(crate) fn inlier_scale(model: &Isometry3, pairs: &[PointPair], mask: &[bool]
         .filter(|(_, inlier)| **inlier)
         .map(|(pair, _)| compact.squared_residual(pair).sqrt())
         .collect();
-    framereg_core::select::upper_median_in_place(&mut inside)
-        .map_or(0.0, |median| median / super::irls::MEDIAN_RESIDUAL_PER_SIGMA)
+    framereg_core::select::upper_median_in_place(&mut inside).map_or(0.0, |median| {
+        median / super::irls::MEDIAN_RESIDUAL_PER_SIGMA
+    })
 }
 
 /// The pairs' own weight of pair `index` (1 when unweighted).

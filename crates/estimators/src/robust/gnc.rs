@@ -15,7 +15,9 @@
 //!
 //! **Truncated least squares** (TLS, `ρ(r) = min(r², c̄²)`; the paper's Eq. 13–14
 //! and TEASER++'s `GNCTLSRotationSolver`):
-//! - `μ₀ = c̄² / (2 r²_max − c̄²)` from the least-squares start (when `μ₀ ≤ 0` every
+//! - `μ₀ = c̄² / (2 r²_max − c̄²)` from the start (the least-squares fit of
+//!   every pair; with the noise bound from the data, the fit that gave it, and
+//!   `r_max` at most [`START_CAP`] `c̄`) (when `μ₀ ≤ 0` every
 //!   residual is already within `c̄/√2`: the least-squares fit is returned);
 //! - `wᵢ = 1` when `rᵢ² ≤ μ/(μ+1) c̄²`, `wᵢ = 0` when `rᵢ² ≥ (μ+1)/μ c̄²`, else
 //!   `wᵢ = c̄ √(μ(μ+1)) / rᵢ − μ`;
@@ -58,9 +60,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::solver::{PreparedPairs, WeightedSolver};
 
-use super::common::{
-    base_weight, inlier_scale, require_at_least, require_positive, require_rigid,
-};
+use super::common::{base_weight, inlier_scale, require_at_least, require_positive, require_rigid};
 use super::contradiction::{contradiction, threshold_near_spread};
 use super::scale::{data_scale, source_rms_spread};
 use crate::kabsch::fit_moments;
@@ -68,6 +68,10 @@ use crate::parallel::{Parallelism, accumulate_moments_with};
 
 /// The registry name of [`Gnc`].
 pub const NAME: &str = "gnc";
+
+/// From the data's own robust start ([`GncParams::noise_bound`] `None`), the
+/// largest residual μ₀ is computed from is at most this many noise bounds.
+pub const START_CAP: f64 = 1000.0;
 
 /// The robust loss GNC anneals towards.
 #[non_exhaustive]
@@ -387,15 +391,15 @@ impl Estimator for Gnc {
         let moments = accumulate_moments_with(pairs, weights, Parallelism::Auto);
         let usable: Vec<usize> = (0..n).filter(|&i| base_weight(weights, i) > 0.0).collect();
         let mut warnings = Vec::new();
-        let (noise_bound, robust_scale) = match params.noise_bound {
+        let (noise_bound, robust_scale, robust_start) = match params.noise_bound {
             Some(bound) => {
                 let spread = source_rms_spread(pairs, &usable);
                 warnings.extend(threshold_near_spread("noise-bound", bound, spread));
-                (bound, None)
+                (bound, None, None)
             }
             None => {
                 let found = data_scale(pairs, weights, problem.seed(), 0.999, 10_000, 5000)?;
-                (found.threshold, Some(found.sigma))
+                (found.threshold, Some(found.sigma), Some(found.model))
             }
         };
         let c2 = noise_bound * noise_bound;
@@ -403,7 +407,7 @@ impl Estimator for Gnc {
 
         // The least-squares start and μ₀.
         let start = fit_moments(&moments);
-        let mut current = start.target_from_source;
+        let mut current = robust_start.unwrap_or(start.target_from_source);
         let prepared = PreparedPairs::new(pairs, weights);
         let base: Vec<f64> = (0..n).map(|i| base_weight(weights, i)).collect();
         let mut r2 = Vec::with_capacity(n);
@@ -412,6 +416,16 @@ impl Estimator for Gnc {
             .filter(|&i| counts(i))
             .map(|i| r2[i])
             .fold(0.0, f64::max);
+        // From the robust start, residuals beyond START_CAP c̄ are outliers under
+        // every surrogate the annealing passes through: they start at weight 0
+        // rather than pinning μ₀ near 0 (a blunder at 1e9 among points a metre
+        // apart gave μ₀ = 1e-32, and a hundred steps of 1.4 never decided a
+        // weight).
+        let r2_max = if robust_start.is_some() {
+            r2_max.min(START_CAP * START_CAP * c2)
+        } else {
+            r2_max
+        };
         let mut fit_weights = vec![0.0; n];
         let mut mu = match params.surrogate {
             Surrogate::Tls => c2 / (2.0 * r2_max - c2),
@@ -487,7 +501,7 @@ impl Estimator for Gnc {
                 Surrogate::Tls => {
                     // Binary, with at least a minimal set of confirmed inliers (at a
                     // tiny μ every weight is near 0, which is not a decision).
-                    if cost_settled {
+                    if cost_settled && ones >= 3 {
                         converged = true;
                         stop = Termination::Converged;
                         termination = format!("cost settled at mu = {mu:.4e}");

@@ -62,8 +62,8 @@ use crate::solver::{PreparedPairs, WeightedSolver};
 
 use super::common::{base_weight, motion, require_at_least, require_positive, require_rigid};
 use super::contradiction::{contradiction, threshold_near_spread};
-use super::scale::THRESHOLD_PER_SIGMA;
 use super::kernels::Kernel;
+use super::scale::THRESHOLD_PER_SIGMA;
 use super::scoring::CompactModel;
 use crate::kabsch::fit_moments;
 use crate::parallel::{Parallelism, accumulate_moments_with};
@@ -552,7 +552,13 @@ impl Estimator for Irls {
         let mut refitted = false;
         if params.refit && inliers >= 3 {
             let refit_weights: Vec<f64> = (0..pairs.len())
-                .map(|i| if mask[i] { base_weight(weights, i) } else { 0.0 })
+                .map(|i| {
+                    if mask[i] {
+                        base_weight(weights, i)
+                    } else {
+                        0.0
+                    }
+                })
                 .collect();
             if let Some(fit) = self.solver.solve_weighted(pairs, Some(&refit_weights)) {
                 current = fit.target_from_source;

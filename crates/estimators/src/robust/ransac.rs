@@ -991,7 +991,10 @@ impl Estimator for Ransac {
             .with_extra("exhaustive", if exhaustive { 1.0 } else { 0.0 })
             .with_extra("threshold", threshold)
             .with_extra("robust_scale", robust_scale)
-            .with_extra("threshold_from_data", f64::from(u8::from(data_sigma.is_some())))
+            .with_extra(
+                "threshold_from_data",
+                f64::from(u8::from(data_sigma.is_some())),
+            )
             .with_extra("inlier_ratio", inlier_count as f64 / usable.len() as f64)
             .with_extra("msac_cost", final_score);
         // Unknown (no model with three inliers yet) is left out rather than infinite,

@@ -100,8 +100,9 @@ const STREAM_SALT: u64 = 0x5CA1_E5CA_1E5C_A1E5;
 /// of [`THRESHOLD_PER_SIGMA`] scales (see the [module docs](self)).
 ///
 /// `seed` keys the samples; with at most `exhaustive_limit` triples every
-/// triple is tried, else up to `max_hypotheses` are drawn, stopping once an
-/// all-inlier sample has been drawn with probability `confidence`.
+/// triple is tried, else as many as draw an all-inlier sample with
+/// probability `confidence` when a [`SCALE_QUANTILE`] of the pairs are
+/// inliers (860 at 0.999), at most `max_hypotheses`.
 ///
 /// # Errors
 /// [`RegistrationError::NoScoredHypothesis`] when every sample was flat or
@@ -149,7 +150,16 @@ pub fn data_scale(
     let floor = RELATIVE_SCALE_FLOOR * source_rms_spread(pairs, &usable);
     let scored = scoring_subset(&usable, seed);
     let k = order_statistic(scored.len());
-    let search = best_fit(pairs, &usable, &scored, k, seed, confidence, max_hypotheses, exhaustive_limit)?;
+    let search = best_fit(
+        pairs,
+        &usable,
+        &scored,
+        k,
+        seed,
+        confidence,
+        max_hypotheses,
+        exhaustive_limit,
+    )?;
 
     // Step 2: the inliers' own scale, from a provisional threshold of ten
     // times the k-th residual (the 20 % point of the χ₃ distribution is 1.00 σ,
@@ -171,7 +181,13 @@ pub fn data_scale(
             });
         }
         let fit_weights: Vec<f64> = (0..pairs.len())
-            .map(|i| if mask[i] { base_weight(weights, i) } else { 0.0 })
+            .map(|i| {
+                if mask[i] {
+                    base_weight(weights, i)
+                } else {
+                    0.0
+                }
+            })
             .collect();
         let Some(fit) = kabsch.solve_weighted(pairs, Some(&fit_weights)) else {
             break;
@@ -236,7 +252,16 @@ fn best_fit(
     let budget = if exhaustive { all } else { max_hypotheses };
     let kabsch = Kabsch::new();
     let mut best: Option<(Isometry3, f64)> = None;
-    let mut required = budget;
+    // Enough samples to draw an all-inlier one with `confidence` when only the
+    // k scored pairs of the order statistic are inliers (the most outliers it
+    // survives): a provisional count from the best fit so far would stop early
+    // on a wrong fit, whose k-th residual is large and counts every pair in.
+    let required = if exhaustive {
+        budget
+    } else {
+        let k_of_usable = (k * n).div_ceil(scored.len().max(1));
+        required_hypotheses(k_of_usable, n, confidence, budget)
+    };
     let (mut degenerate, mut solver_failed) = (0u64, 0u64);
     let mut squared = Vec::with_capacity(scored.len());
     let mut h = 0;
@@ -264,14 +289,6 @@ fn best_fit(
         let kth = *kth;
         if best.is_none_or(|(_, top)| kth < top) {
             best = Some((hypothesis.target_from_source, kth));
-            if !exhaustive {
-                // The pairs within a provisional ten scales of this fit, for
-                // the stopping rule of RANSAC (Hartley & Zisserman §4.7.1).
-                let bound = THRESHOLD_PER_SIGMA * THRESHOLD_PER_SIGMA * kth;
-                let inside = squared.iter().filter(|&&r2| r2 <= bound).count();
-                let inliers = inside * n / scored.len().max(1);
-                required = required_hypotheses(inliers, n, confidence, budget);
-            }
         }
     }
     match best {
@@ -349,7 +366,9 @@ pub(crate) fn source_rms_spread(pairs: &[PointPair], usable: &[usize]) -> f64 {
     let count = usable.len() as f64;
     let centroid = usable
         .iter()
-        .fold(framereg_core::Vector3::zeros(), |sum, &i| sum + pairs[i].source.coords)
+        .fold(framereg_core::Vector3::zeros(), |sum, &i| {
+            sum + pairs[i].source.coords
+        })
         / count;
     let sum: f64 = usable
         .iter()
