@@ -185,12 +185,14 @@ fn methods_lists_every_parameter_with_unit_and_default() {
     };
     let ransac = find("ransac");
     assert_eq!(param(&ransac, "threshold")["unit"], "length");
-    assert_eq!(param(&ransac, "threshold")["default"], "1");
+    // Issue 16: the threshold and the noise bound come from the data by default.
+    assert_eq!(param(&ransac, "threshold")["default"], "auto");
     assert_eq!(param(&ransac, "confidence")["default"], "0.999");
     assert_eq!(param(&ransac, "max-iterations")["default"], "10000");
     assert_eq!(param(&ransac, "seed")["default"], "problem");
     let gnc = find("gnc");
     assert_eq!(param(&gnc, "noise-bound")["unit"], "length");
+    assert_eq!(param(&gnc, "noise-bound")["default"], "auto");
     assert_eq!(param(&gnc, "surrogate")["default"], "tls");
     let irls = find("irls");
     assert_eq!(param(&irls, "kernel")["default"], "cauchy");
@@ -200,7 +202,7 @@ fn methods_lists_every_parameter_with_unit_and_default() {
     }
     assert_mentions(
         &stdout(&framereg(&["methods"])),
-        &["--param threshold=VALUE [length] (default 1)"],
+        &["--param threshold=VALUE [length] (default auto)"],
     );
 }
 
