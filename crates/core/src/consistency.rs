@@ -8,6 +8,22 @@
 //! first point and to the point farthest from the centroid is compared (affine
 //! combinations such as the centroid are preserved by a rigid motion, so these
 //! distances must agree too), which keeps the check O(n).
+//!
+//! # Calibrated to the noise
+//! Measured points disagree by their noise: on a clean camera trajectory
+//! (TUM fr1_xyz, RGBD-SLAM) the worst distance differs by 17 % of the spread
+//! between the frames, and nothing is mis-measured. So a disagreement over
+//! [`INCONSISTENCY_WARNING`] of the spread is compared with what the noise
+//! explains, estimated from the data itself: each pair's median disagreement
+//! over the distances it was compared in, and the median of those over the
+//! pairs, over 0.6745 (the median of `|x|` for a unit normal `x`), is the robust
+//! standard deviation of a distance difference
+//! ([`RigidConsistency::noise_difference`]). A blunder moves only its own
+//! distances, which both medians ignore. The disagreement is reported only when
+//! it is over [`NOISE_FACTOR`] (10) such deviations: heavy-tailed errors reach
+//! 3.5 (the worst over the deviation is 2.4 on TUM fr2_desk ORB-SLAM, 3.5 on
+//! fr1_xyz RGBD-SLAM, 2.0 on KITTI 00 ORB-SLAM and 2.1 on a UR5 measured by a
+//! laser tracker), while a gross blunder is hundreds.
 
 use serde::{Deserialize, Serialize};
 
@@ -19,6 +35,15 @@ use crate::select::upper_median_in_place;
 
 /// Up to this many pairs, every pairwise distance is compared.
 pub const ALL_PAIRS_LIMIT: usize = 64;
+
+/// A disagreement is reported only beyond this many robust deviations of a
+/// distance difference ([`RigidConsistency::noise_difference`]; see the
+/// [module docs](self)).
+pub const NOISE_FACTOR: f64 = 10.0;
+
+/// The median of `|x|` for a standard normal `x`: a median absolute
+/// difference over it estimates the differences' standard deviation.
+pub const MEDIAN_ABSOLUTE_PER_DEVIATION: f64 = 0.674_489_75;
 
 /// The two frames' spreads differ by more than this factor: likely a unit mismatch.
 pub const SPREAD_MISMATCH_TOLERANCE: f64 = 0.05;
@@ -108,6 +133,12 @@ pub struct RigidConsistency {
     pub worst: Option<DistanceDisagreement>,
     /// Whether every pairwise distance was compared (or the O(n) anchor scheme).
     pub all_pairs: bool,
+    /// The robust standard deviation of a distance difference, estimated from
+    /// the data (the caller's unit; see the [module docs](self)); computed only
+    /// when the worst disagreement is over [`INCONSISTENCY_WARNING`] of the
+    /// spread, `None` otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub noise_difference: Option<f64>,
 }
 
 impl RigidConsistency {
@@ -157,24 +188,60 @@ impl RigidConsistency {
         } else {
             worst_about_anchors(problem, centroids, comparisons.anchors, comparisons.divisor)
         };
+        let mut noise_difference = None;
         if let Some(worst) = worst.as_mut() {
             worst.relative = if source_rms_spread > 0.0 {
                 worst.difference / source_rms_spread
             } else {
                 0.0
             };
-            if culprit_search == CulpritSearch::WhenInconsistent
-                && worst.relative > INCONSISTENCY_WARNING
-                && let Some((culprit, median)) = likely_culprit(&comparisons)
-            {
-                worst.likely_culprit = Some(culprit);
-                worst.culprit_median_difference = median;
+            if worst.relative > INCONSISTENCY_WARNING {
+                let medians = pair_medians(&comparisons);
+                noise_difference = noise_of(&medians);
+                if culprit_search == CulpritSearch::WhenInconsistent
+                    && let Some((culprit, median)) = likely_culprit(&medians)
+                {
+                    worst.likely_culprit = Some(culprit);
+                    worst.culprit_median_difference = median;
+                }
             }
         }
         Self {
             spread_ratio,
             worst,
             all_pairs: comparisons.all_pairs,
+            noise_difference,
+        }
+    }
+
+    /// Whether the worst disagreement is beyond what the noise explains: over
+    /// [`NOISE_FACTOR`] robust deviations of a distance difference (always
+    /// true when no deviation was estimated, false without a disagreement).
+    ///
+    /// ```
+    /// use framereg_core::{CulpritSearch, PointPair, Problem, RigidConsistency};
+    /// // A square with noise of about 0.01, and one corner 0.5 off.
+    /// let noise = [0.01, -0.008, 0.012, -0.011, 0.009, -0.01, 0.007, -0.012];
+    /// let mut pairs: Vec<PointPair> = (0..8)
+    ///     .map(|i| {
+    ///         let p = [(i & 1) as f64, ((i >> 1) & 1) as f64, (i >> 2) as f64];
+    ///         PointPair::from_arrays(p, [p[0] + noise[i], p[1], p[2]])
+    ///     })
+    ///     .collect();
+    /// let check = |pairs: &[PointPair]| {
+    ///     let problem = Problem::new(pairs);
+    ///     let centroid = framereg_core::Point3::new(0.5, 0.5, 0.5);
+    ///     RigidConsistency::check(&problem, (centroid, centroid), 1.0, false, 0.87, CulpritSearch::WhenInconsistent)
+    /// };
+    /// assert!(!check(&pairs).beyond_noise()); // 2 % of the spread, but noise
+    /// pairs[5].target.z += 0.5;
+    /// assert!(check(&pairs).beyond_noise());
+    /// ```
+    pub fn beyond_noise(&self) -> bool {
+        match (self.worst, self.noise_difference) {
+            (None, _) => false,
+            (Some(_), None) => true,
+            (Some(worst), Some(noise)) => worst.difference > NOISE_FACTOR * noise,
         }
     }
 
@@ -489,19 +556,30 @@ fn worst_about_anchors(
     })
 }
 
+/// Every compared pair's median disagreement (by the scheme in use).
+fn pair_medians(comparisons: &Comparisons<'_>) -> Vec<(usize, f64)> {
+    if comparisons.all_pairs {
+        all_pairs_medians(comparisons)
+    } else {
+        anchor_medians(comparisons)
+    }
+}
+
+/// The robust deviation of a distance difference: the upper median of the
+/// pairs' median disagreements over [`MEDIAN_ABSOLUTE_PER_DEVIATION`].
+fn noise_of(medians: &[(usize, f64)]) -> Option<f64> {
+    let mut values: Vec<f64> = medians.iter().map(|&(_, median)| median).collect();
+    upper_median_in_place(&mut values).map(|median| median / MEDIAN_ABSOLUTE_PER_DEVIATION)
+}
+
 /// The pair whose median disagreement stands out (at least twice the next
 /// largest, and positive), with that median; `None` with fewer than four pairs
 /// compared, where a median of two or fewer distances cannot tell the bad point
 /// from its neighbours.
-fn likely_culprit(comparisons: &Comparisons<'_>) -> Option<(usize, f64)> {
-    let medians = if comparisons.all_pairs {
-        all_pairs_medians(comparisons)
-    } else {
-        anchor_medians(comparisons)
-    };
+fn likely_culprit(medians: &[(usize, f64)]) -> Option<(usize, f64)> {
     let mut largest: Option<(usize, f64)> = None;
     let mut second_largest = f64::NEG_INFINITY;
-    for &(index, median) in &medians {
+    for &(index, median) in medians {
         match largest {
             Some((_, top)) if median <= top => second_largest = second_largest.max(median),
             _ => {

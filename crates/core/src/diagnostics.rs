@@ -70,7 +70,8 @@ pub enum Warning {
         ratio: f64,
     },
     /// Distances disagree between the two frames by more than
-    /// [`INCONSISTENCY_WARNING`] of the spread.
+    /// [`INCONSISTENCY_WARNING`] of the spread and by more than the noise
+    /// explains ([`RigidConsistency::beyond_noise`]).
     RigidInconsistency(DistanceDisagreement),
     /// The two point sets have different spreads: a unit mismatch, or a scale.
     SpreadMismatch {
@@ -399,10 +400,9 @@ impl Diagnostics {
             .any(|w| matches!(w, Warning::SpreadMismatch { .. }))
             && culprit_search == CulpritSearch::WhenInconsistent
             && !consistency.has_culprit();
-        if let Some(worst) = consistency
-            .worst
-            .filter(|w| w.relative > INCONSISTENCY_WARNING && !explained_by_spread)
-        {
+        if let Some(worst) = consistency.worst.filter(|w| {
+            w.relative > INCONSISTENCY_WARNING && consistency.beyond_noise() && !explained_by_spread
+        }) {
             warnings.push(Warning::RigidInconsistency(worst));
         }
         Ok(Self {
