@@ -14,16 +14,21 @@
 //! (TUM fr1_xyz, RGBD-SLAM) the worst distance differs by 17 % of the spread
 //! between the frames, and nothing is mis-measured. So a disagreement over
 //! [`INCONSISTENCY_WARNING`] of the spread is compared with what the noise
-//! explains, estimated from the data itself: each pair's median disagreement
-//! over the distances it was compared in, and the median of those over the
-//! pairs, over 0.6745 (the median of `|x|` for a unit normal `x`), is the robust
-//! standard deviation of a distance difference
-//! ([`RigidConsistency::noise_difference`]). A blunder moves only its own
-//! distances, which both medians ignore. The disagreement is reported only when
-//! it is over [`NOISE_FACTOR`] (10) such deviations: heavy-tailed errors reach
-//! 3.5 (the worst over the deviation is 2.4 on TUM fr2_desk ORB-SLAM, 3.5 on
-//! fr1_xyz RGBD-SLAM, 2.0 on KITTI 00 ORB-SLAM and 2.1 on a UR5 measured by a
-//! laser tracker), while a gross blunder is hundreds.
+//! explains, estimated from the data itself: the disagreements of the
+//! distances from each pair (of positive weight, in input order) to the pair
+//! half the set further on, whose median over 0.6745 (the median of `|x|` for a
+//! unit normal `x`) is the robust standard deviation of a distance difference
+//! ([`RigidConsistency::noise_difference`]). A blunder moves two of those
+//! distances, so even a tenth of the pairs displaced leaves the median to the
+//! others; and the partner is far along a trajectory, so drift that nearby
+//! poses share does not cancel out of the estimate. (The distances the check
+//! itself compares would not do: their anchors, the first pair and the
+//! centroid, may be a blunder or be moved by many.) The disagreement is
+//! reported only when it is over [`NOISE_FACTOR`] (10) such deviations:
+//! heavy-tailed errors reach 4.6 (the worst over the deviation is 1.6 on TUM
+//! fr2_desk ORB-SLAM, 2.9 on fr1_xyz RGBD-SLAM, 4.6 on KITTI 00 ORB-SLAM and
+//! 2.0 on a UR5 measured by a laser tracker), while fr2_desk with a tenth of its
+//! pairs moved by 0.77 m gives 38 and a single gross blunder hundreds.
 
 use serde::{Deserialize, Serialize};
 
@@ -196,10 +201,9 @@ impl RigidConsistency {
                 0.0
             };
             if worst.relative > INCONSISTENCY_WARNING {
-                let medians = pair_medians(&comparisons);
-                noise_difference = noise_of(&medians);
+                noise_difference = noise_of(problem, comparisons.divisor);
                 if culprit_search == CulpritSearch::WhenInconsistent
-                    && let Some((culprit, median)) = likely_culprit(&medians)
+                    && let Some((culprit, median)) = likely_culprit(&pair_medians(&comparisons))
                 {
                     worst.likely_culprit = Some(culprit);
                     worst.culprit_median_difference = median;
@@ -215,33 +219,40 @@ impl RigidConsistency {
     }
 
     /// Whether the worst disagreement is beyond what the noise explains: over
-    /// [`NOISE_FACTOR`] robust deviations of a distance difference (always
-    /// true when no deviation was estimated, false without a disagreement).
+    /// [`INCONSISTENCY_WARNING`] of the spread (below it no deviation is
+    /// estimated) and over [`NOISE_FACTOR`] robust deviations of a distance
+    /// difference ([`noise_difference`](Self::noise_difference)).
     ///
     /// ```
-    /// use framereg_core::{CulpritSearch, PointPair, Problem, RigidConsistency};
-    /// // A square with noise of about 0.01, and one corner 0.5 off.
-    /// let noise = [0.01, -0.008, 0.012, -0.011, 0.009, -0.01, 0.007, -0.012];
-    /// let mut pairs: Vec<PointPair> = (0..8)
+    /// use framereg_core::{CulpritSearch, Point3, PointPair, Problem, RigidConsistency};
+    /// // 40 points a metre apart, measured to about 2 cm in the target frame.
+    /// let mut pairs: Vec<PointPair> = (0..40)
     ///     .map(|i| {
-    ///         let p = [(i & 1) as f64, ((i >> 1) & 1) as f64, (i >> 2) as f64];
-    ///         PointPair::from_arrays(p, [p[0] + noise[i], p[1], p[2]])
+    ///         let f = i as f64;
+    ///         let p = [(0.37 * f).sin(), (0.71 * f).cos(), (0.13 * f).sin()];
+    ///         let e = [(3.1 * f).sin(), (5.3 * f).cos(), (7.7 * f).sin()];
+    ///         PointPair::from_arrays(p, [p[0] + 0.02 * e[0], p[1] + 0.02 * e[1], p[2] + 0.02 * e[2]])
     ///     })
     ///     .collect();
     /// let check = |pairs: &[PointPair]| {
     ///     let problem = Problem::new(pairs);
-    ///     let centroid = framereg_core::Point3::new(0.5, 0.5, 0.5);
-    ///     RigidConsistency::check(&problem, (centroid, centroid), 1.0, false, 0.87, CulpritSearch::WhenInconsistent)
+    ///     let n = pairs.len() as f64;
+    ///     let source = pairs.iter().fold(Point3::origin(), |c, p| c + p.source.coords / n);
+    ///     let target = pairs.iter().fold(Point3::origin(), |c, p| c + p.target.coords / n);
+    ///     RigidConsistency::check(&problem, (source, target), 1.0, false, 0.8, CulpritSearch::WhenInconsistent)
     /// };
-    /// assert!(!check(&pairs).beyond_noise()); // 2 % of the spread, but noise
+    /// let clean = check(&pairs);
+    /// assert!(clean.worst.unwrap().relative > 0.01); // over 1 % of the spread,
+    /// assert!(!clean.beyond_noise()); // but what the noise explains
     /// pairs[5].target.z += 0.5;
     /// assert!(check(&pairs).beyond_noise());
     /// ```
     pub fn beyond_noise(&self) -> bool {
         match (self.worst, self.noise_difference) {
-            (None, _) => false,
-            (Some(_), None) => true,
-            (Some(worst), Some(noise)) => worst.difference > NOISE_FACTOR * noise,
+            (Some(worst), Some(noise)) => {
+                worst.relative > INCONSISTENCY_WARNING && worst.difference > NOISE_FACTOR * noise
+            }
+            _ => false,
         }
     }
 
@@ -565,11 +576,29 @@ fn pair_medians(comparisons: &Comparisons<'_>) -> Vec<(usize, f64)> {
     }
 }
 
-/// The robust deviation of a distance difference: the upper median of the
-/// pairs' median disagreements over [`MEDIAN_ABSOLUTE_PER_DEVIATION`].
-fn noise_of(medians: &[(usize, f64)]) -> Option<f64> {
-    let mut values: Vec<f64> = medians.iter().map(|&(_, median)| median).collect();
-    upper_median_in_place(&mut values).map(|median| median / MEDIAN_ABSOLUTE_PER_DEVIATION)
+/// The robust deviation of a distance difference (see the [module
+/// docs](self)): the upper median of the disagreements of the distances from
+/// each counted pair to the one half the counted pairs further on (cyclically),
+/// over [`MEDIAN_ABSOLUTE_PER_DEVIATION`]; `None` with fewer than two pairs.
+fn noise_of(problem: &Problem<'_>, divisor: f64) -> Option<f64> {
+    let pairs = problem.pairs();
+    let counted: Vec<usize> = (0..pairs.len())
+        .filter(|&i| problem.weight(i) > 0.0)
+        .collect();
+    let m = counted.len();
+    if m < 2 {
+        return None;
+    }
+    let half = m / 2;
+    let mut differences: Vec<f64> = (0..m)
+        .map(|k| {
+            let (a, b) = (&pairs[counted[k]], &pairs[counted[(k + half) % m]]);
+            let source = (a.source - b.source).norm();
+            let target = (a.target - b.target).norm() / divisor;
+            (source - target).abs()
+        })
+        .collect();
+    upper_median_in_place(&mut differences).map(|median| median / MEDIAN_ABSOLUTE_PER_DEVIATION)
 }
 
 /// The pair whose median disagreement stands out (at least twice the next

@@ -95,3 +95,24 @@ fn a_single_gross_blunder_is_still_named() {
         assert_eq!(worst.likely_culprit, Some(culprit), "{count}: {worst:?}");
     }
 }
+
+/// A tenth of the pairs displaced, the first pair (an anchor of the O(n)
+/// scheme) among them: the noise estimate is not taken in by them, and the
+/// disagreement is still reported.
+#[test]
+fn a_tenth_of_the_pairs_displaced_is_still_reported() {
+    let mut pairs = trajectory(2000, 8);
+    for pair in pairs.iter_mut().step_by(10) {
+        pair.target += Vector3::new(0.5, -0.3, 0.4);
+    }
+    let diagnostics = prefit(&pairs);
+    let consistency = diagnostics.consistency;
+    let noise = consistency.noise_difference.unwrap();
+    assert!(noise < 0.05, "{noise}");
+    assert!(consistency.beyond_noise());
+    assert!(
+        inconsistency(&diagnostics).is_some(),
+        "{:?}",
+        diagnostics.warnings
+    );
+}
