@@ -1,7 +1,7 @@
 //! Benchmarks of the robust estimators, each group measuring what the robust
 //! issue names against its baseline in the same group:
 //!
-//! - `ransac/1000-pairs`: `Ransac` (defaults: threshold 1 mm, confidence 0.999) on
+//! - `ransac/1000-pairs`: `Ransac` (threshold 1 mm given, confidence 0.999) on
 //!   1 000 pairs in a 1 m cube with 0.1 mm noise and 50 % gross outliers, against
 //!   one `Kabsch` solve of the same 1 000 pairs (target: under 0.5 ms and under
 //!   150× Kabsch);
@@ -11,7 +11,8 @@
 //!   local optimisation: every sample passes the checks and is scored in full),
 //!   against one minimal solve plus one MSAC scoring pass (target: within 2× of
 //!   it per hypothesis);
-//! - `reweighting/1000-pairs`: `Gnc` (TLS and GM, 50 % outliers) and `Irls`
+//! - `reweighting/1000-pairs`: `Gnc` (TLS and GM, noise bound 1 mm given, 50 %
+//!   outliers) and `Irls`
 //!   (Cauchy and Geman–McClure, 30 %) against one weighted `Kabsch` solve
 //!   (target: under 20 of them), both as `Kabsch::estimate` (with the pre-fit
 //!   checks, which on these contaminated data include the search for the likely
@@ -52,7 +53,9 @@ fn contaminated(count: usize, outliers: f64, seed: u64) -> Vec<PointPair> {
 fn ransac_groups(c: &mut Criterion) {
     let pairs = contaminated(1000, 0.5, 1);
     let problem = Problem::new(&pairs);
-    let ransac = Ransac::default();
+    // The threshold given, as when these targets were set (the default takes it
+    // from the data first: `robust::scale`).
+    let ransac = Ransac::new(RansacParams::default().with_threshold(1.0)).unwrap();
     let kabsch = Kabsch::new();
     let mut group = c.benchmark_group("ransac/1000-pairs");
     group.bench_function("ransac-50pct-outliers", |b| {
@@ -69,8 +72,12 @@ fn ransac_groups(c: &mut Criterion) {
         let pairs = contaminated(count, 0.5, 6);
         let problem = Problem::new(&pairs);
         for parallelism in [Parallelism::Sequential, Parallelism::Parallel] {
-            let ransac =
-                Ransac::new(RansacParams::default().with_parallelism(parallelism)).unwrap();
+            let ransac = Ransac::new(
+                RansacParams::default()
+                    .with_threshold(1.0)
+                    .with_parallelism(parallelism),
+            )
+            .unwrap();
             group.bench_function(
                 format!("{count}-pairs-{parallelism:?}").to_lowercase(),
                 |b| b.iter(|| ransac.estimate(black_box(&problem)).unwrap()),
@@ -83,6 +90,7 @@ fn ransac_groups(c: &mut Criterion) {
     let clean_problem = Problem::new(&clean);
     let every_hypothesis = Ransac::new(
         RansacParams::default()
+            .with_threshold(1.0)
             .with_confidence(1.0)
             .with_max_iterations(1024)
             .with_local_iterations(0),
@@ -113,8 +121,13 @@ fn reweighting_groups(c: &mut Criterion) {
     let third = contaminated(1000, 0.3, 4);
     let weights = vec![1.0; 1000];
     let mut group = c.benchmark_group("reweighting/1000-pairs");
-    let gnc_tls = Gnc::default();
-    let gnc_gm = Gnc::new(GncParams::default().with_surrogate(Surrogate::Gm)).unwrap();
+    let gnc_tls = Gnc::new(GncParams::default().with_noise_bound(1.0)).unwrap();
+    let gnc_gm = Gnc::new(
+        GncParams::default()
+            .with_noise_bound(1.0)
+            .with_surrogate(Surrogate::Gm),
+    )
+    .unwrap();
     let cauchy = Irls::default();
     let gm = Irls::new(IrlsParams::default().with_kernel(Kernel::GemanMcClure)).unwrap();
     group.bench_function("gnc-tls-50pct", |b| {
@@ -202,7 +215,9 @@ fn print_ratios() {
         black_box(fit);
     };
 
-    let ransac = Ransac::default();
+    // The threshold given, as when these targets were set (the default takes it
+    // from the data first: `robust::scale`).
+    let ransac = Ransac::new(RansacParams::default().with_threshold(1.0)).unwrap();
     let (ransac_time, kabsch_time) = paired(
         60,
         (20, || {
@@ -217,6 +232,7 @@ fn print_ratios() {
 
     let every_hypothesis = Ransac::new(
         RansacParams::default()
+            .with_threshold(1.0)
             .with_confidence(1.0)
             .with_max_iterations(1024)
             .with_local_iterations(0),
@@ -237,8 +253,13 @@ fn print_ratios() {
         per_hypothesis / minimal
     );
 
-    let gnc_tls = Gnc::default();
-    let gnc_gm = Gnc::new(GncParams::default().with_surrogate(Surrogate::Gm)).unwrap();
+    let gnc_tls = Gnc::new(GncParams::default().with_noise_bound(1.0)).unwrap();
+    let gnc_gm = Gnc::new(
+        GncParams::default()
+            .with_noise_bound(1.0)
+            .with_surrogate(Surrogate::Gm),
+    )
+    .unwrap();
     let cauchy = Irls::default();
     let gm = Irls::new(IrlsParams::default().with_kernel(Kernel::GemanMcClure)).unwrap();
     let cases: [(&str, &dyn Estimator, &[PointPair]); 4] = [

@@ -26,7 +26,7 @@ use framereg_core::{
 };
 use framereg_estimators::Kabsch;
 use framereg_estimators::robust::{
-    Gnc, GncParams, Irls, IrlsParams, Kernel, L1, Minimax, Ransac, Surrogate,
+    Gnc, GncParams, Irls, IrlsParams, Kernel, L1, Minimax, Ransac, RansacParams, Surrogate,
 };
 
 const PAIRS: usize = 1000;
@@ -72,11 +72,30 @@ struct Cell {
 
 fn main() {
     let methods: Vec<(&str, Box<dyn Estimator>, Goal)> = vec![
-        ("ransac", Box::new(Ransac::default()), Goal::ExactSet),
-        ("gnc tls", Box::new(Gnc::default()), Goal::ExactSet),
+        // The threshold and noise bound given (1 mm, ten times the noise), and
+        // taken from the data (the defaults, `robust::scale`).
+        (
+            "ransac",
+            Box::new(Ransac::new(RansacParams::default().with_threshold(1.0)).unwrap()),
+            Goal::ExactSet,
+        ),
+        ("ransac auto", Box::new(Ransac::default()), Goal::ExactSet),
+        (
+            "gnc tls",
+            Box::new(Gnc::new(GncParams::default().with_noise_bound(1.0)).unwrap()),
+            Goal::ExactSet,
+        ),
+        ("gnc tls auto", Box::new(Gnc::default()), Goal::ExactSet),
         (
             "gnc gm",
-            Box::new(Gnc::new(GncParams::default().with_surrogate(Surrogate::Gm)).unwrap()),
+            Box::new(
+                Gnc::new(
+                    GncParams::default()
+                        .with_noise_bound(1.0)
+                        .with_surrogate(Surrogate::Gm),
+                )
+                .unwrap(),
+            ),
             Goal::ExactSet,
         ),
         ("irls huber", irls(Kernel::Huber), Goal::Close),

@@ -8,14 +8,32 @@
 //!
 //! | name | type | what it minimises | breaks down at (accuracy set) | use it when |
 //! |---|---|---|---|---|
-//! | `ransac` | [`Ransac`] | MSAC `Σ min(rᵢ², τ²)`, then least squares on the inliers | above 95 % outliers | contaminated data with a known noise level; the exact inlier set; exhaustive for up to 32 pairs |
-//! | `gnc` | [`Gnc`] | truncated least squares (or Geman–McClure) by graduated non-convexity | above 95 % | the same, deterministic, with the noise level as `noise-bound` |
-//! | `irls` | [`Irls`] | `Σ ρ(rᵢ/s)` for a robust kernel, scale from the data | 50 % (redescending kernels); 90 % (L1) | a minority of outliers and no known noise level; soft weights |
+//! | `ransac` | [`Ransac`] | MSAC `Σ min(rᵢ², τ²)`, then least squares on the inliers | above 95 % outliers (τ given); 80 % (τ from the data) | contaminated data; the exact inlier set; exhaustive for up to 32 pairs |
+//! | `gnc` | [`Gnc`] | truncated least squares (or Geman–McClure) by graduated non-convexity | above 95 % (bound given); 80 % (from the data) | the same, deterministic once the bound is known |
+//! | `irls` | [`Irls`] | `Σ ρ(rᵢ/s)` for a robust kernel, scale from the data, then least squares on the inliers | 50 % (redescending kernels); 90 % (L1) | a minority of outliers; soft weights |
 //! | `minimax` | [`Minimax`] | `max rᵢ`, by second-order-cone programs | not robust: trusts every pair | a tolerance cell: the smallest worst-case residual ("every seat within ±x mm") |
 //! | `l1` | [`L1`] | `Σ rᵢ`, by second-order-cone programs | 90 % | an independent check of `irls` with the L1 kernel |
 //!
 //! `minimax`, `l1` and [`socp`] need the default-on `convex` feature (the
 //! cone-program solver, clarabel; see the crate's "Crate features").
+//!
+//! # No threshold to tune
+//! With no parameters, every method takes its noise scale from the data and
+//! reports it with the threshold it used (`robust_scale` and `threshold` in
+//! `diagnostics.extra`): `ransac` and `gnc` ten robust σ from the best
+//! minimal-sample fits ([`scale`], which says how and why ten: real inlier
+//! errors are heavy-tailed, and a Gaussian quantile cuts into them), `irls`
+//! ten of its median-residual scales. Multiplying every coordinate by 1000
+//! keeps the inlier mask and multiplies the translation by 1000. The
+//! minimal-sample degeneracy test is a triangle's shape ([`shape`]), the same
+//! in every unit. A threshold or bound that the user gives and that is a tenth
+//! of the points' spread or more is warned about
+//! ([`Warning::ThresholdNearSpread`](framereg_core::Warning::ThresholdNearSpread)),
+//! and so is a fit that rests on a handful of pairs the others contradict, or
+//! a least-squares fit of all pairs that wants a reflection: a mirrored frame
+//! ([`contradiction`]). The scale from the data breaks down above 80 %
+//! outliers (the 20 % order statistic of [`scale`]; tested at 70 %): beyond
+//! that, give the threshold.
 //!
 //! The breakdown points are those of the `robust_outliers` example: 1 000 pairs
 //! in a 1 m cube, 0.1 mm noise, outliers uniform in the work volume, "recovered"
