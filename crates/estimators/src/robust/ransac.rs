@@ -20,7 +20,7 @@
 //!    [`RansacParams::exhaustive_limit`] triples it takes the `h`-th triple
 //!    instead, and every triple is tried. Before any solve a sample is rejected
 //!    when it is **degenerate** (in either frame, the triangle's smallest height
-//!    is at most [`MIN_TRIANGLE_SHAPE`](super::shape::MIN_TRIANGLE_SHAPE) of its
+//!    is at most [`MIN_TRIANGLE_SHAPE`] of its
 //!    longest side: a test of the triangle's shape, the same in every unit, see
 //!    [`shape`](super::shape)) or fails the **rigid-invariant check** (a rigid motion
 //!    keeps distances, so for three inliers `| |pᵢ − pⱼ| − |qᵢ − qⱼ| |` is at most

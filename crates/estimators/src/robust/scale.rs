@@ -17,7 +17,7 @@
 //!    hide it (the median of LMedS would break at 50 %).
 //! 2. **The inliers' own scale**: from that fit, the pairs within a provisional
 //!    threshold are refitted by least squares, and the scale is their median
-//!    residual over [`MEDIAN_RESIDUAL_PER_SIGMA`](super::irls::MEDIAN_RESIDUAL_PER_SIGMA)
+//!    residual over [`MEDIAN_RESIDUAL_PER_SIGMA`]
 //!    (the per-axis σ of isotropic Gaussian noise with that median), repeated
 //!    until the set stops changing. The median ignores the tail, so the few
 //!    outliers a provisional threshold lets in do not move it.
