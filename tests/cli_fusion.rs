@@ -442,3 +442,61 @@ fn local_and_convert_usage_errors() {
     assert_eq!(out.status.code(), Some(2));
     assert_mentions(&stderr(&out), &["cannot be used with"]);
 }
+
+/// Issue 16: `local` passes on its zones' warnings, naming a blunder by its
+/// input line (the zone's own index once named the wrong pair).
+#[test]
+fn local_passes_on_a_zone_blunder_named_by_input_line() {
+    let scratch = Scratch::new("cli-fusion", "local-warnings");
+    let dir = &scratch.dir;
+    let (yaw, t) = (20.0, [100.0, 50.0, -30.0]);
+    let mut text = String::from("src_x,src_y,src_z,dst_x,dst_y,dst_z\n");
+    for i in 0..60 {
+        // Two cells 5 m apart, 30 pairs each, interleaved in the file.
+        let offset = if i % 2 == 0 { 0.0 } else { 5000.0 };
+        let k = i / 2;
+        let p = [
+            offset + (k % 5) as f64 * 60.0,
+            ((k / 5) % 6) as f64 * 45.0,
+            ((k * 7) % 11) as f64 * 30.0,
+        ];
+        let mut q = map(yaw, t, p);
+        if i == 45 {
+            q[2] += 80.0; // the blunder: input pair 45, line 47
+        }
+        text.push_str(&format!(
+            "{},{},{},{},{},{}\n",
+            p[0], p[1], p[2], q[0], q[1], q[2]
+        ));
+    }
+    let pairs = dir.join("pairs.csv");
+    fs::write(&pairs, text).unwrap();
+    let model = dir.join("model.json");
+    let out = framereg(&[
+        "local",
+        p(&pairs),
+        "--zones",
+        "2",
+        "-o",
+        p(&model),
+        "--json",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let summary = json(&out);
+    let warnings: Vec<String> = summary["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w.as_str().unwrap().to_string())
+        .collect();
+    let blunder = warnings
+        .iter()
+        .find(|w| w.contains("mis-measured"))
+        .unwrap_or_else(|| panic!("{warnings:?}"));
+    assert!(blunder.starts_with("zone "), "{blunder}");
+    assert!(
+        blunder.contains("45 (line 47) is likely mis-measured"),
+        "{blunder}"
+    );
+    assert!(stderr(&out).contains("line 47"), "{}", stderr(&out));
+}

@@ -94,3 +94,46 @@ fn userframe_negative_coordinates_and_errors() {
         stderr(&short)
     );
 }
+
+/// Issue 16: p3 nearly on the line p1p2 (2 µm off on a 100 mm edge) is warned
+/// about, on standard error and in the JSON; a well-spread triangle is not.
+#[test]
+fn userframe_warns_when_p3_is_nearly_on_the_line_p1p2() {
+    let nearly = [
+        "userframe",
+        "--p1",
+        "0,0,0",
+        "--p2",
+        "100,0,0",
+        "--p3",
+        "30,0.002,0",
+        "--json",
+    ];
+    let output = framereg(&nearly);
+    assert_success(&output);
+    assert!(
+        stderr(&output).contains("warning: --p3 is nearly on the line"),
+        "{}",
+        stderr(&output)
+    );
+    let value = json(&stdout(&output));
+    let warnings = value["warnings"].as_array().unwrap();
+    assert_eq!(warnings.len(), 1, "{value}");
+    assert!(warnings[0].as_str().unwrap().contains("180 degrees"));
+    let spread = framereg(&[
+        "userframe",
+        "--p1",
+        "0,0,0",
+        "--p2",
+        "100,0,0",
+        "--p3",
+        "30,80,0",
+        "--json",
+    ]);
+    assert_success(&spread);
+    assert!(!stderr(&spread).contains("warning"), "{}", stderr(&spread));
+    assert_eq!(
+        json(&stdout(&spread))["warnings"].as_array().unwrap().len(),
+        0
+    );
+}

@@ -15,6 +15,7 @@ use super::args::parse_param;
 use super::csv_input::read_pairs;
 use super::error::CliError;
 use super::output::{check_files, print, to_json, warn, write_atomically};
+use super::register::describe_warning;
 use super::report::{Table, fixed};
 
 pub const LONG_ABOUT: &str = "\
@@ -134,7 +135,17 @@ pub fn run(args: &LocalArgs) -> Result<(), CliError> {
         }
     })?;
 
-    let warnings: Vec<String> = model.warnings().iter().map(ToString::to_string).collect();
+    let mut warnings: Vec<String> = model.warnings().iter().map(ToString::to_string).collect();
+    // Each zone's own warnings (reflections, mixed units, blunders), with its
+    // pairs named by input line.
+    for (index, zone) in model.zones().iter().enumerate() {
+        for warning in &zone.warnings {
+            let message = format!("zone {index}: {}", describe_warning(warning, &input));
+            if !warnings.contains(&message) {
+                warnings.push(message);
+            }
+        }
+    }
     let summary = SummaryJson {
         model: args.output.display().to_string(),
         method: model.method().to_string(),

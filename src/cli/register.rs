@@ -245,7 +245,7 @@ fn frame_columns(frame: Frame) -> String {
 }
 
 /// A warning with pair indices turned into "pair i (line l)".
-fn describe_warning(warning: &Warning, input: &PairsFile) -> String {
+pub(super) fn describe_warning(warning: &Warning, input: &PairsFile) -> String {
     match warning {
         Warning::RigidInconsistency(worst) => {
             let other = match worst.second {

@@ -3,13 +3,14 @@
 use clap::Args;
 use serde::Serialize;
 
+use framereg::core::Warning;
 use framereg::core::{Point3, RegistrationError};
-use framereg::estimators::userframe::reference_from_user_frame;
+use framereg::estimators::userframe::{reference_from_user_frame, user_frame_warnings};
 use framereg::pose::{Pose, PoseConvention};
 
 use super::args::{ConventionArg, parse_point};
 use super::error::CliError;
-use super::output::{print, to_json};
+use super::output::{print, to_json, warn};
 use super::registration_file::RigidTransform;
 use super::report::pose_values;
 
@@ -69,6 +70,8 @@ struct UserframeJson {
     convention: PoseConvention,
     pose: Vec<f64>,
     reference_from_user: RigidTransform,
+    /// What is suspicious about the points (p3 nearly on the line p1p2).
+    warnings: Vec<String>,
 }
 
 /// Runs `framereg userframe`.
@@ -87,6 +90,18 @@ pub fn run(args: &UserframeArgs) -> Result<(), CliError> {
         }
         other => CliError::Failed(format!("cannot build the user frame: {other}")),
     })?;
+    let warnings: Vec<String> = user_frame_warnings(p1, p2, p3)
+        .iter()
+        .map(|warning| match warning {
+            Warning::NearlyCollinear { ratio, .. } => format!(
+                "--p3 is nearly on the line from --p1 to --p2 (spread ratio {ratio:.3e}): the \
+                 frame's Y and Z axes hang on how far p3 is off that line, and moving it across \
+                 the line turns the frame by 180 degrees about X; teach p3 farther from the line"
+            ),
+            other => other.to_string(),
+        })
+        .collect();
+    warn(&warnings);
     let convention = args.convention.convention();
     let pose = Pose::from_isometry(frame);
     if args.json {
@@ -94,6 +109,7 @@ pub fn run(args: &UserframeArgs) -> Result<(), CliError> {
             convention,
             pose: pose.to_values(convention),
             reference_from_user: RigidTransform::from_isometry(&frame),
+            warnings,
         };
         print(&to_json(&json)?)
     } else {

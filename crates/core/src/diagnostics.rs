@@ -120,6 +120,45 @@ pub enum Warning {
     },
 }
 
+impl Warning {
+    /// The same warning with every pair index `i` it names replaced by
+    /// `input_index(i)`: for a warning about a subset of the pairs (a zone of a
+    /// local registration) told in the indices of the whole input.
+    ///
+    /// ```
+    /// use framereg_core::{Frame, Warning};
+    /// let far = Warning::FarPoints { frame: Frame::Target, pair: 2, count: 1, ratio: 1e6 };
+    /// let members = [10, 11, 15, 40];
+    /// match far.with_pairs_renumbered(|i| members[i]) {
+    ///     Warning::FarPoints { pair, .. } => assert_eq!(pair, 15),
+    ///     other => panic!("{other:?}"),
+    /// }
+    /// ```
+    #[must_use]
+    pub fn with_pairs_renumbered(self, input_index: impl Fn(usize) -> usize) -> Self {
+        match self {
+            Warning::RigidInconsistency(mut worst) => {
+                worst.first = input_index(worst.first);
+                worst.second = worst.second.map(&input_index);
+                worst.likely_culprit = worst.likely_culprit.map(&input_index);
+                Warning::RigidInconsistency(worst)
+            }
+            Warning::FarPoints {
+                frame,
+                pair,
+                count,
+                ratio,
+            } => Warning::FarPoints {
+                frame,
+                pair: input_index(pair),
+                count,
+                ratio,
+            },
+            other => other,
+        }
+    }
+}
+
 impl fmt::Display for Warning {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {

@@ -65,8 +65,9 @@ use std::f64::consts::FRAC_1_SQRT_2;
 use nalgebra::Quaternion;
 
 use framereg_core::error::Frame;
+use framereg_core::geometry::NEARLY_COLLINEAR_RATIO;
 use framereg_core::pose::Pose;
-use framereg_core::{Isometry3, Matrix3, Point3, RegistrationError, UnitQuaternion};
+use framereg_core::{Isometry3, Matrix3, Point3, RegistrationError, UnitQuaternion, Warning};
 
 use crate::three_point::{Triangle, isometry_from_parts};
 
@@ -110,6 +111,36 @@ pub fn reference_from_user_frame(
         &Matrix3::from_columns(&[x, y, z]),
         &origin.coords,
     ))
+}
+
+/// Warnings about the three taught points of [`reference_from_user_frame`]:
+/// [`Warning::NearlyCollinear`] (source frame) when p3 is nearly on the line
+/// p1p2 (σ₂/σ₁ of the centred triangle under
+/// [`NEARLY_COLLINEAR_RATIO`](framereg_core::geometry::NEARLY_COLLINEAR_RATIO),
+/// the test `register --method three-point` applies to its triangle). The Y
+/// and Z axes then hang on p3's small offset from the line: moving p3 by that
+/// offset across the line turns the frame by 180° about X. Empty for a
+/// well-spread triangle, and for points the frame cannot be built from (that
+/// is [`reference_from_user_frame`]'s error).
+///
+/// ```
+/// use framereg_core::{Point3, Warning};
+/// use framereg_estimators::userframe::user_frame_warnings;
+/// let (p1, p2) = (Point3::new(0.0, 0.0, 0.0), Point3::new(100.0, 0.0, 0.0));
+/// assert!(user_frame_warnings(p1, p2, Point3::new(30.0, 80.0, 0.0)).is_empty());
+/// let warnings = user_frame_warnings(p1, p2, Point3::new(30.0, 0.002, 0.0)); // 2 µm off
+/// assert!(matches!(warnings[..], [Warning::NearlyCollinear { .. }]));
+/// ```
+pub fn user_frame_warnings(origin: Point3, on_x_axis: Point3, in_xy_plane: Point3) -> Vec<Warning> {
+    match Triangle::checked(&[origin, on_x_axis, in_xy_plane], Frame::Source) {
+        Ok(triangle) if triangle.collinearity_ratio() < NEARLY_COLLINEAR_RATIO => {
+            vec![Warning::NearlyCollinear {
+                frame: Frame::Source,
+                ratio: triangle.collinearity_ratio(),
+            }]
+        }
+        _ => Vec::new(),
+    }
 }
 
 /// The fixed rotation from the paper's intermediate frame O to the pendant's user

@@ -48,7 +48,8 @@ pub struct Zone {
     pub max_residual: f64,
     /// RMS distance of the zone's points from its centre (its size).
     pub rms_spread: f64,
-    /// The estimator's warnings for this zone.
+    /// The estimator's warnings for this zone, naming pairs by their index in
+    /// the whole input.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub warnings: Vec<framereg_core::Warning>,
 }
@@ -306,6 +307,12 @@ fn fit_one(
         rms: registration.rms(),
         max_residual: registration.max_residual(),
         rms_spread: rms_spread(zone_pairs.iter().map(|p| p.source)),
-        warnings: registration.diagnostics.warnings,
+        // Told in the input's pair indices, not the zone's.
+        warnings: registration
+            .diagnostics
+            .warnings
+            .into_iter()
+            .map(|warning| warning.with_pairs_renumbered(|i| members[i]))
+            .collect(),
     })
 }
