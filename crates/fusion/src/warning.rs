@@ -48,6 +48,14 @@ pub enum Warning {
         /// Why it could not be fitted.
         reason: String,
     },
+    /// `local --zones auto` chose the largest zone count it tried: more zones
+    /// might fit better still.
+    ZoneCountAtTop {
+        /// The zone count chosen.
+        zones: usize,
+        /// The largest count of the search (the top of its range).
+        top: usize,
+    },
     /// The hyper-parameter search stopped at the edge of its range: the optimum
     /// may lie outside it.
     AtSearchBoundary {
@@ -96,6 +104,12 @@ impl fmt::Display for Warning {
                     "zone {zone} ({points} points) merged into its neighbours: {reason}"
                 )
             }
+            Warning::ZoneCountAtTop { zones, top } => write!(
+                f,
+                "cross-validation chose {zones} zones, the most it tried (1 to {top}, as \
+                 many as the pairs and the smallest zone allow, at most 32): more zones \
+                 might fit better; give --zones N to fit more"
+            ),
             Warning::AtSearchBoundary { parameter, value } => write!(
                 f,
                 "the {parameter} search ended at the edge of its range ({value:.4e}); the optimum \

@@ -546,3 +546,31 @@ fn coincident_and_nearly_coincident_sources_do_not_panic() {
         .collect();
     assert!(LocalRegistrations::fit(&Problem::new(&two), &Kabsch::new(), &fixed(4)).is_err());
 }
+
+/// Issue 16: `--zones auto` says when the count it chose is the top of its
+/// search range, and not otherwise.
+#[test]
+fn a_zone_count_at_the_top_of_the_search_is_warned_about() {
+    let at_top = |model: &LocalRegistrations| {
+        model
+            .warnings()
+            .iter()
+            .any(|w| matches!(w, framereg_fusion::Warning::ZoneCountAtTop { .. }))
+    };
+    let distorted = common::registration_pairs(4, 300, 0.05);
+    let capped = LocalConfig::new().with_zones(ZoneCount::Auto { max: 3 });
+    let model =
+        LocalRegistrations::fit(&Problem::new(&distorted), &Kabsch::new(), &capped).unwrap();
+    assert_eq!(model.selection().unwrap().zones, 3);
+    assert!(at_top(&model), "{:?}", model.warnings());
+    let model =
+        LocalRegistrations::fit(&Problem::new(&distorted), &Kabsch::new(), &fixed(3)).unwrap();
+    assert!(!at_top(&model), "a fixed count is no search");
+    let rigid: Vec<PointPair> = common::held_out(3, 300)
+        .into_iter()
+        .map(|p| PointPair::new(p, common::world_from_robot() * p))
+        .collect();
+    let model = LocalRegistrations::fit(&Problem::new(&rigid), &Kabsch::new(), &LocalConfig::new())
+        .unwrap();
+    assert!(!at_top(&model), "{:?}", model.warnings());
+}

@@ -353,11 +353,23 @@ impl LocalRegistrations {
             Bandwidth::Relative(f) => maps_of(&fit.zones, f, config.mode)?,
             Bandwidth::CrossValidated => maps_of(&fit.zones, factor, config.mode)?,
         };
+        let mut warnings = fit.warnings;
+        let top = candidates.last().copied().unwrap_or(1);
+        if matches!(config.zones, ZoneCount::Auto { .. })
+            && selection.is_some()
+            && candidates.len() > 1
+            && zones_wanted == top
+        {
+            warnings.push(Warning::ZoneCountAtTop {
+                zones: zones_wanted,
+                top,
+            });
+        }
         Ok(Self {
             method: estimator.name().to_string(),
             zones: fit.zones,
             selection,
-            warnings: fit.warnings,
+            warnings,
             maps,
         })
     }
