@@ -225,10 +225,12 @@ fn diagnostics_json(
             "termination".to_string(),
             serde_json::json!(iteration.map(|report| report.detail.as_str())),
         );
-        // The robust methods' noise scale and inlier threshold (null for the
-        // others), where a reader looks first.
+        // The robust methods' noise scale and inlier threshold, where a reader
+        // looks first (absent for the others, whose JSON stays as it was).
         for key in ["robust_scale", "threshold"] {
-            object.insert(key.to_string(), serde_json::json!(extra.get(key)));
+            if let Some(value) = extra.get(key) {
+                object.insert(key.to_string(), serde_json::json!(value));
+            }
         }
         object.insert("extra".to_string(), serde_json::json!(extra));
     }

@@ -116,7 +116,7 @@ pub fn reference_from_user_frame(
 /// Warnings about the three taught points of [`reference_from_user_frame`]:
 /// [`Warning::NearlyCollinear`] (source frame) when p3 is nearly on the line
 /// p1p2 (σ₂/σ₁ of the centred triangle under
-/// [`NEARLY_COLLINEAR_RATIO`](framereg_core::geometry::NEARLY_COLLINEAR_RATIO),
+/// [`NEARLY_COLLINEAR_RATIO`],
 /// the test `register --method three-point` applies to its triangle). The Y
 /// and Z axes then hang on p3's small offset from the line: moving p3 by that
 /// offset across the line turns the frame by 180° about X. Empty for a
