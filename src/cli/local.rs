@@ -17,6 +17,7 @@ use super::csv_input::read_pairs;
 use super::error::CliError;
 use super::output::{check_files, print, to_json, warn, write_atomically};
 use super::progress::Progress;
+use super::register::describe_warning;
 use super::report::{Table, fixed};
 use super::unit::{extent_warning, resolve};
 
@@ -155,6 +156,16 @@ pub fn run(args: &LocalArgs) -> Result<(), CliError> {
     drop(progress);
     let mut warnings: Vec<String> = model.warnings().iter().map(ToString::to_string).collect();
     warnings.extend(extent_warning(unit, &input.pairs));
+    // Each zone's own warnings (reflections, mixed units, blunders), with its
+    // pairs named by input line.
+    for (index, zone) in model.zones().iter().enumerate() {
+        for warning in &zone.warnings {
+            let message = format!("zone {index}: {}", describe_warning(warning, &input, unit));
+            if !warnings.contains(&message) {
+                warnings.push(message);
+            }
+        }
+    }
     let summary = SummaryJson {
         model: args.output.display().to_string(),
         method: model.method().to_string(),

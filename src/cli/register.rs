@@ -270,6 +270,13 @@ fn diagnostics_json(
             "termination".to_string(),
             serde_json::json!(iteration.map(|report| report.detail.as_str())),
         );
+        // The robust methods' noise scale and inlier threshold, where a reader
+        // looks first (absent for the others, whose JSON stays as it was).
+        for key in ["robust_scale", "threshold"] {
+            if let Some(value) = extra.get(key) {
+                object.insert(key.to_string(), serde_json::json!(value));
+            }
+        }
         object.insert("extra".to_string(), serde_json::json!(extra));
     }
     Ok(value)
@@ -285,7 +292,11 @@ fn frame_columns(frame: Frame) -> String {
 }
 
 /// A warning with pair indices turned into "pair i (line l)".
-fn describe_warning(warning: &Warning, input: &PairsFile, unit: Option<LengthUnit>) -> String {
+pub(super) fn describe_warning(
+    warning: &Warning,
+    input: &PairsFile,
+    unit: Option<LengthUnit>,
+) -> String {
     let label = unit_label(unit);
     match warning {
         Warning::RigidInconsistency(worst) => {

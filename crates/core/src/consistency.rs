@@ -8,6 +8,27 @@
 //! first point and to the point farthest from the centroid is compared (affine
 //! combinations such as the centroid are preserved by a rigid motion, so these
 //! distances must agree too), which keeps the check O(n).
+//!
+//! # Calibrated to the noise
+//! Measured points disagree by their noise: on a clean camera trajectory
+//! (TUM fr1_xyz, RGBD-SLAM) the worst distance differs by 17 % of the spread
+//! between the frames, and nothing is mis-measured. So a disagreement over
+//! [`INCONSISTENCY_WARNING`] of the spread is compared with what the noise
+//! explains, estimated from the data itself: the disagreements of the
+//! distances from each pair (of positive weight, in input order) to the pair
+//! half the set further on, whose median over 0.6745 (the median of `|x|` for a
+//! unit normal `x`) is the robust standard deviation of a distance difference
+//! ([`RigidConsistency::noise_difference`]). A blunder moves two of those
+//! distances, so even a tenth of the pairs displaced leaves the median to the
+//! others; and the partner is far along a trajectory, so drift that nearby
+//! poses share does not cancel out of the estimate. (The distances the check
+//! itself compares would not do: their anchors, the first pair and the
+//! centroid, may be a blunder or be moved by many.) The disagreement is
+//! reported only when it is over [`NOISE_FACTOR`] (10) such deviations:
+//! heavy-tailed errors reach 4.6 (the worst over the deviation is 1.6 on TUM
+//! fr2_desk ORB-SLAM, 2.9 on fr1_xyz RGBD-SLAM, 4.6 on KITTI 00 ORB-SLAM and
+//! 2.0 on a UR5 measured by a laser tracker), while fr2_desk with a tenth of its
+//! pairs moved by 0.77 m gives 38 and a single gross blunder hundreds.
 
 use serde::{Deserialize, Serialize};
 
@@ -19,6 +40,15 @@ use crate::select::upper_median_in_place;
 
 /// Up to this many pairs, every pairwise distance is compared.
 pub const ALL_PAIRS_LIMIT: usize = 64;
+
+/// A disagreement is reported only beyond this many robust deviations of a
+/// distance difference ([`RigidConsistency::noise_difference`]; see the
+/// [module docs](self)).
+pub const NOISE_FACTOR: f64 = 10.0;
+
+/// The median of `|x|` for a standard normal `x`: a median absolute
+/// difference over it estimates the differences' standard deviation.
+pub const MEDIAN_ABSOLUTE_PER_DEVIATION: f64 = 0.674_489_75;
 
 /// The two frames' spreads differ by more than this factor: likely a unit mismatch.
 pub const SPREAD_MISMATCH_TOLERANCE: f64 = 0.05;
@@ -108,6 +138,12 @@ pub struct RigidConsistency {
     pub worst: Option<DistanceDisagreement>,
     /// Whether every pairwise distance was compared (or the O(n) anchor scheme).
     pub all_pairs: bool,
+    /// The robust standard deviation of a distance difference, estimated from
+    /// the data (the caller's unit; see the [module docs](self)); computed only
+    /// when the worst disagreement is over [`INCONSISTENCY_WARNING`] of the
+    /// spread, `None` otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub noise_difference: Option<f64>,
 }
 
 impl RigidConsistency {
@@ -157,24 +193,66 @@ impl RigidConsistency {
         } else {
             worst_about_anchors(problem, centroids, comparisons.anchors, comparisons.divisor)
         };
+        let mut noise_difference = None;
         if let Some(worst) = worst.as_mut() {
             worst.relative = if source_rms_spread > 0.0 {
                 worst.difference / source_rms_spread
             } else {
                 0.0
             };
-            if culprit_search == CulpritSearch::WhenInconsistent
-                && worst.relative > INCONSISTENCY_WARNING
-                && let Some((culprit, median)) = likely_culprit(&comparisons)
-            {
-                worst.likely_culprit = Some(culprit);
-                worst.culprit_median_difference = median;
+            if worst.relative > INCONSISTENCY_WARNING {
+                noise_difference = noise_of(problem, comparisons.divisor);
+                if culprit_search == CulpritSearch::WhenInconsistent
+                    && let Some((culprit, median)) = likely_culprit(&pair_medians(&comparisons))
+                {
+                    worst.likely_culprit = Some(culprit);
+                    worst.culprit_median_difference = median;
+                }
             }
         }
         Self {
             spread_ratio,
             worst,
             all_pairs: comparisons.all_pairs,
+            noise_difference,
+        }
+    }
+
+    /// Whether the worst disagreement is beyond what the noise explains: over
+    /// [`INCONSISTENCY_WARNING`] of the spread (below it no deviation is
+    /// estimated) and over [`NOISE_FACTOR`] robust deviations of a distance
+    /// difference ([`noise_difference`](Self::noise_difference)).
+    ///
+    /// ```
+    /// use framereg_core::{CulpritSearch, Point3, PointPair, Problem, RigidConsistency};
+    /// // 40 points a metre apart, measured to about 2 cm in the target frame.
+    /// let mut pairs: Vec<PointPair> = (0..40)
+    ///     .map(|i| {
+    ///         let f = i as f64;
+    ///         let p = [(0.37 * f).sin(), (0.71 * f).cos(), (0.13 * f).sin()];
+    ///         let e = [(3.1 * f).sin(), (5.3 * f).cos(), (7.7 * f).sin()];
+    ///         PointPair::from_arrays(p, [p[0] + 0.02 * e[0], p[1] + 0.02 * e[1], p[2] + 0.02 * e[2]])
+    ///     })
+    ///     .collect();
+    /// let check = |pairs: &[PointPair]| {
+    ///     let problem = Problem::new(pairs);
+    ///     let n = pairs.len() as f64;
+    ///     let source = pairs.iter().fold(Point3::origin(), |c, p| c + p.source.coords / n);
+    ///     let target = pairs.iter().fold(Point3::origin(), |c, p| c + p.target.coords / n);
+    ///     RigidConsistency::check(&problem, (source, target), 1.0, false, 0.8, CulpritSearch::WhenInconsistent)
+    /// };
+    /// let clean = check(&pairs);
+    /// assert!(clean.worst.unwrap().relative > 0.01); // over 1 % of the spread,
+    /// assert!(!clean.beyond_noise()); // but what the noise explains
+    /// pairs[5].target.z += 0.5;
+    /// assert!(check(&pairs).beyond_noise());
+    /// ```
+    pub fn beyond_noise(&self) -> bool {
+        match (self.worst, self.noise_difference) {
+            (Some(worst), Some(noise)) => {
+                worst.relative > INCONSISTENCY_WARNING && worst.difference > NOISE_FACTOR * noise
+            }
+            _ => false,
         }
     }
 
@@ -489,19 +567,48 @@ fn worst_about_anchors(
     })
 }
 
+/// Every compared pair's median disagreement (by the scheme in use).
+fn pair_medians(comparisons: &Comparisons<'_>) -> Vec<(usize, f64)> {
+    if comparisons.all_pairs {
+        all_pairs_medians(comparisons)
+    } else {
+        anchor_medians(comparisons)
+    }
+}
+
+/// The robust deviation of a distance difference (see the [module
+/// docs](self)): the upper median of the disagreements of the distances from
+/// each counted pair to the one half the counted pairs further on (cyclically),
+/// over [`MEDIAN_ABSOLUTE_PER_DEVIATION`]; `None` with fewer than two pairs.
+fn noise_of(problem: &Problem<'_>, divisor: f64) -> Option<f64> {
+    let pairs = problem.pairs();
+    let counted: Vec<usize> = (0..pairs.len())
+        .filter(|&i| problem.weight(i) > 0.0)
+        .collect();
+    let m = counted.len();
+    if m < 2 {
+        return None;
+    }
+    let half = m / 2;
+    let mut differences: Vec<f64> = (0..m)
+        .map(|k| {
+            let (a, b) = (&pairs[counted[k]], &pairs[counted[(k + half) % m]]);
+            let source = (a.source - b.source).norm();
+            let target = (a.target - b.target).norm() / divisor;
+            (source - target).abs()
+        })
+        .collect();
+    upper_median_in_place(&mut differences).map(|median| median / MEDIAN_ABSOLUTE_PER_DEVIATION)
+}
+
 /// The pair whose median disagreement stands out (at least twice the next
 /// largest, and positive), with that median; `None` with fewer than four pairs
 /// compared, where a median of two or fewer distances cannot tell the bad point
 /// from its neighbours.
-fn likely_culprit(comparisons: &Comparisons<'_>) -> Option<(usize, f64)> {
-    let medians = if comparisons.all_pairs {
-        all_pairs_medians(comparisons)
-    } else {
-        anchor_medians(comparisons)
-    };
+fn likely_culprit(medians: &[(usize, f64)]) -> Option<(usize, f64)> {
     let mut largest: Option<(usize, f64)> = None;
     let mut second_largest = f64::NEG_INFINITY;
-    for &(index, median) in &medians {
+    for &(index, median) in medians {
         match largest {
             Some((_, top)) if median <= top => second_largest = second_largest.max(median),
             _ => {

@@ -28,6 +28,23 @@ use crate::reflection::ReflectionReport;
 /// rigid-consistency check warns.
 pub const INCONSISTENCY_WARNING: f64 = 0.01;
 
+/// A robust fit on at most this many pairs (or a tenth of them, when more), and
+/// fewer than half, is "a handful" ([`Warning::ContradictedFit`]).
+pub const HANDFUL: usize = 6;
+
+/// Whether a robust fit that kept `kept` of `usable` pairs rests on a handful
+/// of them ([`HANDFUL`]).
+///
+/// ```
+/// use framereg_core::diagnostics::rests_on_a_handful;
+/// assert!(rests_on_a_handful(4, 15));
+/// assert!(!rests_on_a_handful(5, 6));
+/// assert!(!rests_on_a_handful(300, 1000));
+/// ```
+pub fn rests_on_a_handful(kept: usize, usable: usize) -> bool {
+    kept < usable / 2 && kept <= HANDFUL.max(usable / 10)
+}
+
 /// Whether the method fits a rigid motion or a similarity (rigid plus scale):
 /// decides how distances are compared and whether unequal spreads are suspicious.
 #[non_exhaustive]
@@ -53,7 +70,8 @@ pub enum Warning {
         ratio: f64,
     },
     /// Distances disagree between the two frames by more than
-    /// [`INCONSISTENCY_WARNING`] of the spread.
+    /// [`INCONSISTENCY_WARNING`] of the spread and by more than the noise
+    /// explains ([`RigidConsistency::beyond_noise`]).
     RigidInconsistency(DistanceDisagreement),
     /// The two point sets have different spreads: a unit mismatch, or a scale.
     SpreadMismatch {
@@ -62,6 +80,29 @@ pub enum Warning {
     },
     /// The best orthogonal fit was a reflection; the proper rotation was returned.
     Reflection(ReflectionReport),
+    /// A robust method's fit rests on a handful of the pairs, which the others
+    /// contradict, or the least-squares fit of all pairs is a reflection: the
+    /// mark of a mirrored frame (a handedness or axis-sign mistake), which a
+    /// robust method would otherwise "fit" perfectly on three pairs.
+    ContradictedFit {
+        /// The pairs the robust fit kept (its inliers).
+        kept: usize,
+        /// The pairs that count (positive weight).
+        usable: usize,
+        /// The reflection the least-squares fit of every pair wanted, if any.
+        all_pairs_reflection: Option<ReflectionReport>,
+    },
+    /// A length the user gave a robust method (an inlier threshold, a noise
+    /// bound) is comparable to the spread of the points, so that it can hardly
+    /// reject anything: most likely typed in another unit.
+    ThresholdNearSpread {
+        /// The parameter, as the registry spells it (`threshold`, `noise-bound`).
+        parameter: String,
+        /// The value given (the data's unit).
+        value: f64,
+        /// The source points' RMS spread (the data's unit).
+        spread: f64,
+    },
     /// A robust method went on although a few points lie so far from the others
     /// that the whole set looks collinear ([`crate::far_points`]): without them
     /// the points span a triangle, and the method is expected to reject them.
@@ -77,6 +118,45 @@ pub enum Warning {
         /// distance.
         ratio: f64,
     },
+}
+
+impl Warning {
+    /// The same warning with every pair index `i` it names replaced by
+    /// `input_index(i)`: for a warning about a subset of the pairs (a zone of a
+    /// local registration) told in the indices of the whole input.
+    ///
+    /// ```
+    /// use framereg_core::{Frame, Warning};
+    /// let far = Warning::FarPoints { frame: Frame::Target, pair: 2, count: 1, ratio: 1e6 };
+    /// let members = [10, 11, 15, 40];
+    /// match far.with_pairs_renumbered(|i| members[i]) {
+    ///     Warning::FarPoints { pair, .. } => assert_eq!(pair, 15),
+    ///     other => panic!("{other:?}"),
+    /// }
+    /// ```
+    #[must_use]
+    pub fn with_pairs_renumbered(self, input_index: impl Fn(usize) -> usize) -> Self {
+        match self {
+            Warning::RigidInconsistency(mut worst) => {
+                worst.first = input_index(worst.first);
+                worst.second = worst.second.map(&input_index);
+                worst.likely_culprit = worst.likely_culprit.map(&input_index);
+                Warning::RigidInconsistency(worst)
+            }
+            Warning::FarPoints {
+                frame,
+                pair,
+                count,
+                ratio,
+            } => Warning::FarPoints {
+                frame,
+                pair: input_index(pair),
+                count,
+                ratio,
+            },
+            other => other,
+        }
+    }
 }
 
 impl fmt::Display for Warning {
@@ -123,6 +203,46 @@ impl fmt::Display for Warning {
                 f.write_str("; a rigid fit cannot absorb that — check the units or use umeyama")
             }
             Warning::Reflection(report) => write!(f, "{report}"),
+            Warning::ContradictedFit {
+                kept,
+                usable,
+                all_pairs_reflection,
+            } => {
+                let few = rests_on_a_handful(*kept, *usable);
+                if few {
+                    write!(
+                        f,
+                        "the robust fit rests on {kept} of {usable} pairs, which the others \
+                         contradict"
+                    )?;
+                } else {
+                    write!(f, "the robust fit kept {kept} of {usable} pairs")?;
+                }
+                match all_pairs_reflection {
+                    Some(report) => write!(
+                        f,
+                        "; the least-squares fit of all pairs is a reflection (sigma3/sigma2 = \
+                         {:.3e}): one frame is likely mirrored — check handedness, axis order \
+                         and axis signs",
+                        report.smallest_ratio
+                    ),
+                    None => f.write_str(
+                        ": a mirrored frame, mixed units or a wrong pairing would look like \
+                         this — check the frames before trusting the fit",
+                    ),
+                }
+            }
+            Warning::ThresholdNearSpread {
+                parameter,
+                value,
+                spread,
+            } => write!(
+                f,
+                "{parameter} = {value} is {:.1}% of the points' RMS spread ({spread}): it can \
+                 hardly reject an outlier — is it in the data's unit? (leave it out to take \
+                 the scale from the data)",
+                100.0 * value / spread
+            ),
             Warning::FarPoints {
                 frame,
                 pair,
@@ -319,10 +439,9 @@ impl Diagnostics {
             .any(|w| matches!(w, Warning::SpreadMismatch { .. }))
             && culprit_search == CulpritSearch::WhenInconsistent
             && !consistency.has_culprit();
-        if let Some(worst) = consistency
-            .worst
-            .filter(|w| w.relative > INCONSISTENCY_WARNING && !explained_by_spread)
-        {
+        if let Some(worst) = consistency.worst.filter(|w| {
+            w.relative > INCONSISTENCY_WARNING && consistency.beyond_noise() && !explained_by_spread
+        }) {
             warnings.push(Warning::RigidInconsistency(worst));
         }
         Ok(Self {
