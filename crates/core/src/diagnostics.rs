@@ -77,6 +77,19 @@ pub enum Warning {
         /// distance.
         ratio: f64,
     },
+    /// Pruning by maximum clique found a second clique of consistent pairs,
+    /// disjoint from the one kept, nearly as large: two rigid motions fit the
+    /// data about equally well (e.g. a fixture moved between measurements, or a
+    /// cluster of matches on a repeated part), and the largest set is not
+    /// necessarily the true one.
+    AmbiguousConsensus {
+        /// Pairs in the clique kept.
+        kept: usize,
+        /// Pairs in the largest clique disjoint from it.
+        runner_up: usize,
+        /// The 0-based index of the runner-up clique's first pair.
+        runner_up_first: usize,
+    },
 }
 
 impl fmt::Display for Warning {
@@ -136,6 +149,16 @@ impl fmt::Display for Warning {
                  {} to be rejected (check the inlier mask)",
                 if *count == 1 { "pair" } else { "pairs" },
                 if *count == 1 { "it" } else { "them" },
+            ),
+            Warning::AmbiguousConsensus {
+                kept,
+                runner_up,
+                runner_up_first,
+            } => write!(
+                f,
+                "ambiguous consensus: {kept} pairs agree on the motion returned, but another \
+                 {runner_up} pairs (the first is pair {runner_up_first}) agree on a different \
+                 one; check which set is the true one"
             ),
         }
     }

@@ -28,7 +28,8 @@ use serde::{Deserialize, Serialize};
 use framereg_core::{Estimator, ParamDeclaration, ParamKind, RegistrationError};
 
 use crate::robust::{
-    Gnc, GncParams, Irls, IrlsParams, Kernel, MinimalMethod, Ransac, RansacParams, Scale, Surrogate,
+    Clique, CliqueParams, Gnc, GncParams, Irls, IrlsParams, Kernel, MinimalMethod, NoiseBound,
+    Ransac, RansacParams, Scale, Surrogate,
 };
 #[cfg(feature = "convex")]
 use crate::robust::{L1, Minimax, SocpParams};
@@ -56,7 +57,8 @@ pub struct EstimatorDetails {
 /// ```
 /// use framereg_estimators::registry::methods;
 /// let names: Vec<String> = methods().into_iter().map(|m| m.name).collect();
-/// let mut expected = vec!["three-point", "kabsch", "umeyama", "horn", "ransac", "gnc", "irls"];
+/// let mut expected =
+///     vec!["three-point", "kabsch", "umeyama", "horn", "ransac", "gnc", "irls", "clique"];
 /// if cfg!(feature = "convex") {
 ///     expected.extend(["minimax", "l1"]);
 /// }
@@ -267,6 +269,14 @@ const ENTRIES: &[Entry] = &[
                 description: "whether hypotheses may be evaluated on the thread pool: `auto`, \
                               `sequential` or `parallel`; the result is the same bits",
             },
+            ParamDeclaration {
+                name: "prune",
+                kind: ParamKind::Choice,
+                default: "none",
+                description: "`clique`: first keep only the maximum clique of pairs whose \
+                              distances agree between the frames (noise bound from the data); \
+                              `none`: every pair",
+            },
         ],
         build: |params| {
             let seed = match params.get("seed").trim() {
@@ -285,7 +295,9 @@ const ENTRIES: &[Entry] = &[
                 minimal_solver: params.choice::<MinimalMethod>("minimal")?,
                 parallelism: params.choice("parallelism")?,
             };
-            Ok(Box::new(Ransac::new(ransac_params)?))
+            Ok(Box::new(
+                Ransac::new(ransac_params)?.with_prune(params.choice("prune")?),
+            ))
         },
     },
     Entry {
@@ -333,6 +345,14 @@ const ENTRIES: &[Entry] = &[
                 default: "1e-4",
                 description: "tls: stop when every weight is within this of 0 or 1",
             },
+            ParamDeclaration {
+                name: "prune",
+                kind: ParamKind::Choice,
+                default: "none",
+                description: "`clique`: first keep only the maximum clique of pairs whose \
+                              distances agree between the frames (noise bound from the data); \
+                              `none`: every pair",
+            },
         ],
         build: |params| {
             let gnc_params = GncParams {
@@ -343,7 +363,9 @@ const ENTRIES: &[Entry] = &[
                 cost_tolerance: params.number("cost-tolerance")?,
                 weight_tolerance: params.number("weight-tolerance")?,
             };
-            Ok(Box::new(Gnc::new(gnc_params)?))
+            Ok(Box::new(
+                Gnc::new(gnc_params)?.with_prune(params.choice("prune")?),
+            ))
         },
     },
     Entry {
@@ -394,6 +416,14 @@ const ENTRIES: &[Entry] = &[
                 description: "a pair is reported as an inlier when its residual is at most this \
                               many scales",
             },
+            ParamDeclaration {
+                name: "prune",
+                kind: ParamKind::Choice,
+                default: "none",
+                description: "`clique`: first keep only the maximum clique of pairs whose \
+                              distances agree between the frames (noise bound from the data); \
+                              `none`: every pair",
+            },
         ],
         build: |params| {
             let kernel_constant = match params.get("kernel-constant").trim() {
@@ -408,7 +438,40 @@ const ENTRIES: &[Entry] = &[
                 tolerance: params.number("tolerance")?,
                 inlier_bound: params.number("inlier-bound")?,
             };
-            Ok(Box::new(Irls::new(irls_params)?))
+            Ok(Box::new(
+                Irls::new(irls_params)?.with_prune(params.choice("prune")?),
+            ))
+        },
+    },
+    Entry {
+        name: crate::robust::clique::NAME,
+        description: "maximum-clique pruning of pairs whose distances agree between the frames \
+                      (TEASER, Yang, Shi & Carlone 2021), then GNC-TLS and a least-squares \
+                      refit: survives 99 % outliers",
+        params: &[
+            ParamDeclaration {
+                name: "noise-bound",
+                kind: ParamKind::Length,
+                default: "auto",
+                description: "the largest distance of an inlier's measurement from the truth \
+                              (pairs are consistent when their distances agree within twice \
+                              it), or `auto`: from the data (6 sigma of the clique of a coarse \
+                              graph)",
+            },
+            ParamDeclaration {
+                name: "max-nodes",
+                kind: ParamKind::Count,
+                default: "1000000",
+                description: "the most branch-and-bound nodes per clique search; beyond it the \
+                              best clique found is used and reported as not proven maximum",
+            },
+        ],
+        build: |params| {
+            let clique_params = CliqueParams {
+                noise_bound: params.get("noise-bound").parse::<NoiseBound>()?,
+                max_nodes: params.integer("max-nodes")?,
+            };
+            Ok(Box::new(Clique::new(clique_params)?))
         },
     },
     #[cfg(feature = "convex")]

@@ -50,6 +50,7 @@ use serde::{Deserialize, Serialize};
 use crate::solver::{PreparedPairs, WeightedSolver};
 
 use super::common::{base_weight, require_at_least, require_positive, require_rigid};
+use super::prune::{CliquePruning, Prune, fit_pruned};
 use crate::kabsch::fit_moments;
 use crate::parallel::{Parallelism, accumulate_moments_with};
 
@@ -208,6 +209,8 @@ pub struct Gnc {
     params: GncParams,
     /// The weighted least-squares solve of every iteration (default [`Kabsch`](crate::Kabsch)).
     solver: Arc<dyn WeightedSolver>,
+    /// Whether the pairs are pruned by maximum clique first.
+    prune: Prune,
 }
 
 impl Default for Gnc {
@@ -215,6 +218,7 @@ impl Default for Gnc {
         Self {
             params: GncParams::default(),
             solver: Arc::new(crate::Kabsch::new()),
+            prune: Prune::None,
         }
     }
 }
@@ -268,6 +272,26 @@ impl Gnc {
     /// The weighted solver of the iterations.
     pub fn solver(&self) -> &dyn WeightedSolver {
         self.solver.as_ref()
+    }
+
+    /// The same method run on the maximum clique of the consistency graph
+    /// ([`Prune::Clique`], the noise bound from the data; see
+    /// [`prune`](super::prune)), or on every pair ([`Prune::None`], the default).
+    ///
+    /// ```
+    /// use framereg_estimators::robust::{Gnc, Prune};
+    /// let method = Gnc::default().with_prune(Prune::Clique);
+    /// assert_eq!(method.prune(), Prune::Clique);
+    /// ```
+    #[must_use]
+    pub fn with_prune(mut self, prune: Prune) -> Self {
+        self.prune = prune;
+        self
+    }
+
+    /// Whether the pairs are pruned first.
+    pub fn prune(&self) -> Prune {
+        self.prune
     }
 
     /// The parameters.
@@ -354,6 +378,15 @@ impl Estimator for Gnc {
     }
 
     fn fit(&self, problem: &Problem<'_>) -> Result<Fit, RegistrationError> {
+        if self.prune == Prune::Clique {
+            let unpruned = Self {
+                prune: Prune::None,
+                ..self.clone()
+            };
+            return fit_pruned(&CliquePruning::default(), problem, &[], |pruned| {
+                unpruned.fit(pruned)
+            });
+        }
         let params = &self.params;
         problem.validate(self.min_pairs())?;
         let pairs = problem.pairs();

@@ -46,6 +46,7 @@ use crate::solver::{PreparedPairs, WeightedSolver};
 
 use super::common::{base_weight, motion, require_at_least, require_positive, require_rigid};
 use super::kernels::Kernel;
+use super::prune::{CliquePruning, Prune, fit_pruned};
 use super::scoring::CompactModel;
 use crate::kabsch::fit_moments;
 use crate::parallel::{Parallelism, accumulate_moments_with};
@@ -238,6 +239,8 @@ pub struct Irls {
     params: IrlsParams,
     /// The weighted least-squares solve of every iteration (default [`Kabsch`](crate::Kabsch)).
     solver: Arc<dyn WeightedSolver>,
+    /// Whether the pairs are pruned by maximum clique first.
+    prune: Prune,
 }
 
 impl Default for Irls {
@@ -245,6 +248,7 @@ impl Default for Irls {
         Self {
             params: IrlsParams::default(),
             solver: Arc::new(crate::Kabsch::new()),
+            prune: Prune::None,
         }
     }
 }
@@ -298,6 +302,26 @@ impl Irls {
     /// The weighted solver of the iterations.
     pub fn solver(&self) -> &dyn WeightedSolver {
         self.solver.as_ref()
+    }
+
+    /// The same method run on the maximum clique of the consistency graph
+    /// ([`Prune::Clique`], the noise bound from the data; see
+    /// [`prune`](super::prune)), or on every pair ([`Prune::None`], the default).
+    ///
+    /// ```
+    /// use framereg_estimators::robust::{Irls, Prune};
+    /// let method = Irls::default().with_prune(Prune::Clique);
+    /// assert_eq!(method.prune(), Prune::Clique);
+    /// ```
+    #[must_use]
+    pub fn with_prune(mut self, prune: Prune) -> Self {
+        self.prune = prune;
+        self
+    }
+
+    /// Whether the pairs are pruned first.
+    pub fn prune(&self) -> Prune {
+        self.prune
     }
 
     /// The parameters.
@@ -401,6 +425,15 @@ impl Estimator for Irls {
     }
 
     fn fit(&self, problem: &Problem<'_>) -> Result<Fit, RegistrationError> {
+        if self.prune == Prune::Clique {
+            let unpruned = Self {
+                prune: Prune::None,
+                ..self.clone()
+            };
+            return fit_pruned(&CliquePruning::default(), problem, &[], |pruned| {
+                unpruned.fit(pruned)
+            });
+        }
         let params = &self.params;
         problem.validate(self.min_pairs())?;
         let pairs = problem.pairs();

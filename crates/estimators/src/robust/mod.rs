@@ -75,20 +75,25 @@
 //! # Ok::<(), framereg_core::RegistrationError>(())
 //! ```
 
+pub mod clique;
 pub(crate) mod common;
+pub mod consistency_graph;
 pub mod gnc;
 pub mod irls;
 pub mod kernels;
 #[cfg(feature = "convex")]
 pub mod l1;
+pub mod max_clique;
 #[cfg(feature = "convex")]
 pub mod minimax;
+pub mod prune;
 pub mod ransac;
 pub mod sampler;
 pub mod scoring;
 #[cfg(feature = "convex")]
 pub mod socp;
 
+pub use clique::{Clique, CliqueParams};
 pub use gnc::{Gnc, GncParams, Surrogate};
 pub use irls::{Irls, IrlsParams, Scale};
 pub use kernels::Kernel;
@@ -96,6 +101,7 @@ pub use kernels::Kernel;
 pub use l1::L1;
 #[cfg(feature = "convex")]
 pub use minimax::Minimax;
+pub use prune::{NoiseBound, Prune};
 pub use ransac::{MinimalMethod, Ransac, RansacParams};
 #[cfg(feature = "convex")]
 pub use socp::SocpParams;

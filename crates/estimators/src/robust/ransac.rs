@@ -68,6 +68,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::common::{base_weight, require_at_least, require_positive, require_rigid, subset};
+use super::prune::{CliquePruning, Prune, fit_pruned};
 use super::sampler::{Xoshiro256StarStar, sample_triple, triple_from_rank, triples};
 use super::scoring::{CompactModel, MsacScore, Role, Scorer};
 use crate::parallel::Parallelism;
@@ -287,6 +288,8 @@ pub struct Ransac {
     params: RansacParams,
     minimal: Arc<dyn MinimalSolver>,
     refit: Arc<dyn WeightedSolver>,
+    /// Whether the pairs are pruned by maximum clique first.
+    prune: Prune,
 }
 
 impl Default for Ransac {
@@ -295,6 +298,7 @@ impl Default for Ransac {
             params: RansacParams::default(),
             minimal: Arc::new(Kabsch::new()),
             refit: Arc::new(Kabsch::new()),
+            prune: Prune::None,
         }
     }
 }
@@ -329,6 +333,7 @@ impl Ransac {
             minimal: minimal_solver_for(params.minimal_solver),
             params,
             refit: Arc::new(Kabsch::new()),
+            prune: Prune::None,
         })
     }
 
@@ -427,6 +432,26 @@ impl Ransac {
         require_rigid("refit", solver.name(), solver.estimates_scale(), "RANSAC")?;
         self.refit = solver;
         Ok(self)
+    }
+
+    /// The same method run on the maximum clique of the consistency graph
+    /// ([`Prune::Clique`], the noise bound from the data; see
+    /// [`prune`](super::prune)), or on every pair ([`Prune::None`], the default).
+    ///
+    /// ```
+    /// use framereg_estimators::robust::{Ransac, Prune};
+    /// let method = Ransac::default().with_prune(Prune::Clique);
+    /// assert_eq!(method.prune(), Prune::Clique);
+    /// ```
+    #[must_use]
+    pub fn with_prune(mut self, prune: Prune) -> Self {
+        self.prune = prune;
+        self
+    }
+
+    /// Whether the pairs are pruned first.
+    pub fn prune(&self) -> Prune {
+        self.prune
     }
 
     /// The parameters.
@@ -792,6 +817,18 @@ impl Estimator for Ransac {
     }
 
     fn fit(&self, problem: &Problem<'_>) -> Result<Fit, RegistrationError> {
+        if self.prune == Prune::Clique {
+            let unpruned = Self {
+                prune: Prune::None,
+                ..self.clone()
+            };
+            return fit_pruned(
+                &CliquePruning::default(),
+                problem,
+                &self.params.known_inliers,
+                |pruned| unpruned.fit(pruned),
+            );
+        }
         let params = &self.params;
         problem.validate(self.min_pairs())?;
         let pairs = problem.pairs();
