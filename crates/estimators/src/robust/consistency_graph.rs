@@ -127,6 +127,49 @@ impl Columns {
     }
 }
 
+impl Columns {
+    /// Whether pair `i` is consistent with each pair of `start..end` (at most
+    /// 64) under the tolerances `half_widths[i] + half_widths[j]`, as 0 or 1 in
+    /// `flags`: one straight loop over the columns, which the compiler
+    /// vectorises.
+    #[inline(always)]
+    fn consistent_run(
+        &self,
+        i: usize,
+        start: usize,
+        end: usize,
+        half_widths: &[f64],
+        flags: &mut [u8; 64],
+    ) {
+        let [sx, sy, sz] = &self.source;
+        let [tx, ty, tz] = &self.target;
+        let (pxi, pyi, pzi) = (sx[i], sy[i], sz[i]);
+        let (qxi, qyi, qzi) = (tx[i], ty[i], tz[i]);
+        let hi = half_widths[i];
+        let len = end - start;
+        let (sx, sy, sz) = (&sx[start..end], &sy[start..end], &sz[start..end]);
+        let (tx, ty, tz) = (&tx[start..end], &ty[start..end], &tz[start..end]);
+        let h = &half_widths[start..end];
+        for k in 0..len {
+            let (dx, dy, dz) = (pxi - sx[k], pyi - sy[k], pzi - sz[k]);
+            let (ex, ey, ez) = (qxi - tx[k], qyi - ty[k], qzi - tz[k]);
+            let a = dx * dx + dy * dy + dz * dz;
+            let b = ex * ex + ey * ey + ez * ez;
+            let e = hi + h[k];
+            flags[k] = u8::from(within(a, b, e * e));
+        }
+    }
+}
+
+/// Each pair's share of the tolerance: `c̄` for a uniform bound (tolerance
+/// `2 c̄`), its own bound otherwise (tolerance `c̄ᵢ + c̄ⱼ`).
+fn half_widths(n: usize, bounds: PairBounds<'_>) -> Vec<f64> {
+    match bounds {
+        PairBounds::Uniform(bound) => vec![bound; n],
+        PairBounds::PerPair(per_pair) => per_pair.to_vec(),
+    }
+}
+
 /// `|√a − √b| ≤ √e2` without a square root.
 #[inline(always)]
 fn within(a: f64, b: f64, e2: f64) -> bool {
@@ -198,10 +241,8 @@ impl ConsistencyGraph {
         let n = pairs.len();
         check_bounds(n, bounds, usable)?;
         let columns = Columns::new(pairs);
-        let tolerance = |i: usize, j: usize| match bounds {
-            PairBounds::Uniform(bound) => 2.0 * bound,
-            PairBounds::PerPair(per_pair) => per_pair[i] + per_pair[j],
-        };
+        let half_widths = half_widths(n, bounds);
+        let tolerance = |i: usize, j: usize| half_widths[i] + half_widths[j];
         let counts = |i: usize| usable.is_none_or(|usable| usable[i]);
         let dense = match representation {
             Representation::Auto => n <= DENSE_LIMIT,
@@ -211,20 +252,26 @@ impl ConsistencyGraph {
         let parallel = n >= PARALLEL_ROWS;
         let adjacency = if dense {
             let words = n.div_ceil(64);
+            let mut usable_words = vec![0u64; words];
+            for j in (0..n).filter(|&j| counts(j)) {
+                usable_words[j / 64] |= 1 << (j % 64);
+            }
             let mut bits = vec![0u64; n * words];
+            // The upper triangle (j > i) row by row, then mirrored: half the checks.
             let fill = |(i, row): (usize, &mut [u64])| {
                 if !counts(i) {
                     return;
                 }
-                for (w, word) in row.iter_mut().enumerate() {
-                    let start = 64 * w;
-                    let end = (start + 64).min(n);
+                let mut flags = [0u8; 64];
+                for w in (i + 1) / 64..words {
+                    let start = (64 * w).max(i + 1);
+                    let end = (64 * (w + 1)).min(n);
+                    columns.consistent_run(i, start, end, &half_widths, &mut flags);
                     let mut packed = 0u64;
-                    for j in start..end {
-                        let edge = j != i && counts(j) && columns.consistent(i, j, tolerance(i, j));
-                        packed |= u64::from(edge) << (j - start);
+                    for (k, &flag) in flags[..end - start].iter().enumerate() {
+                        packed |= u64::from(flag) << k;
                     }
-                    *word = packed;
+                    row[w] = (packed << (start - 64 * w)) & usable_words[w];
                 }
             };
             if words > 0 {
@@ -234,6 +281,7 @@ impl ConsistencyGraph {
                     bits.chunks_mut(words).enumerate().for_each(fill);
                 }
             }
+            mirror_upper_triangle(&mut bits, n, words);
             Adjacency::Dense { words, bits }
         } else {
             let row = |i: usize| -> Vec<u32> {
@@ -297,10 +345,8 @@ impl ConsistencyGraph {
         }
         check_bounds(n, bounds, None)?;
         let columns = Columns::new(pairs);
-        let tolerance = |i: usize, j: usize| match bounds {
-            PairBounds::Uniform(bound) => 2.0 * bound,
-            PairBounds::PerPair(per_pair) => per_pair[i] + per_pair[j],
-        };
+        let half_widths = half_widths(n, bounds);
+        let tolerance = |i: usize, j: usize| half_widths[i] + half_widths[j];
         let adjacency = match &self.adjacency {
             Adjacency::Dense { words, bits } => {
                 let words = *words;
@@ -452,6 +498,27 @@ impl Iterator for Neighbours<'_> {
                 *remaining = *row.get(*word)?;
             },
             Neighbours::Sparse(iter) => iter.next().map(|&j| j as usize),
+        }
+    }
+}
+
+/// Sets bit `(j, i)` for every set bit `(i, j)` with `j > i` of a dense matrix.
+fn mirror_upper_triangle(bits: &mut [u64], n: usize, words: usize) {
+    for i in 0..n {
+        for w in (i + 1) / 64..words {
+            // Only the columns after i: the word holding i may already carry
+            // mirrored bits of earlier rows.
+            let after_i = if w == i / 64 {
+                u64::MAX.checked_shl((i % 64) as u32 + 1).unwrap_or(0)
+            } else {
+                u64::MAX
+            };
+            let mut remaining = bits[i * words + w] & after_i;
+            while remaining != 0 {
+                let j = 64 * w + remaining.trailing_zeros() as usize;
+                remaining &= remaining - 1;
+                bits[j * words + i / 64] |= 1 << (i % 64);
+            }
         }
     }
 }

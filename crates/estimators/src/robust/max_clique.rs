@@ -179,10 +179,13 @@ struct Cores {
 /// Batagelj & Zaversnik's bucket algorithm: `O(n + edges)`.
 fn cores(graph: &ConsistencyGraph, skip: &dyn Fn(usize) -> bool) -> Cores {
     let n = graph.len();
+    let any_skipped = (0..n).any(skip);
     let mut degree: Vec<usize> = (0..n)
         .map(|v| {
             if skip(v) {
                 0
+            } else if !any_skipped {
+                graph.degree(v)
             } else {
                 graph.neighbours(v).filter(|&u| !skip(u)).count()
             }
