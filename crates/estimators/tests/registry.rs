@@ -24,6 +24,7 @@ fn lists_the_shipped_methods_in_a_stable_order() {
         "ransac",
         "gnc",
         "irls",
+        "clique",
     ];
     // The cone-program methods, behind the default-on `convex` feature.
     if cfg!(feature = "convex") {
@@ -194,7 +195,12 @@ fn the_length_parameters_are_the_thresholds_noise_bounds_and_scales() {
     }
     assert_eq!(
         lengths,
-        ["ransac threshold", "gnc noise-bound", "irls scale"]
+        [
+            "ransac threshold",
+            "gnc noise-bound",
+            "irls scale",
+            "clique noise-bound"
+        ]
     );
 }
 
