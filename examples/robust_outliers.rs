@@ -3,14 +3,14 @@
 //! The set of the robust-estimators issue: 1 000 pairs in a 1 m cube (millimetres),
 //! 0.1 mm Gaussian noise per axis on the measured (target) points, and a fraction
 //! of gross outliers whose target is the image of another uniform point of the
-//! cube (a seat docked in the wrong place), from 10 % to 95 %. Every robust method
+//! cube (a seat docked in the wrong place), from 10 % to 99 %. Every robust method
 //! is compared with the oracle, Kabsch on the true inliers, and the table says how
 //! far each one lands from it (rotation in radians, translation at the cube's centre
 //! in millimetres, the worst over three seeded sets), and whether it recovered the
 //! oracle's fit:
 //!
-//! - `ransac` and `gnc` must find the true inlier set exactly and then match the
-//!   oracle to 1e-9;
+//! - `ransac`, `gnc` and `clique` (and the first two with `prune=clique`) must
+//!   find the true inlier set exactly and then match the oracle to 1e-9;
 //! - `irls` must stay within 1e-4 rad and 0.1 mm;
 //! - `minimax` must not have a worse worst residual than Kabsch on all pairs.
 //!
@@ -18,7 +18,7 @@
 //! judged on the best estimate it returns, and the cell says how often that
 //! happened.
 //!
-//! Run: `cargo run --release --example robust_outliers` (about ten seconds).
+//! Run: `cargo run --release --example robust_outliers` (about half a minute).
 
 use framereg_bench::scenario::{CUBE_SIDE, Contaminated};
 use framereg_core::{
@@ -26,12 +26,12 @@ use framereg_core::{
 };
 use framereg_estimators::Kabsch;
 use framereg_estimators::robust::{
-    Gnc, GncParams, Irls, IrlsParams, Kernel, L1, Minimax, Ransac, Surrogate,
+    Clique, Gnc, GncParams, Irls, IrlsParams, Kernel, L1, Minimax, Prune, Ransac, Surrogate,
 };
 
 const PAIRS: usize = 1000;
 const CUBE: f64 = CUBE_SIDE;
-const RATIOS: [f64; 7] = [0.1, 0.3, 0.5, 0.7, 0.8, 0.9, 0.95];
+const RATIOS: [f64; 9] = [0.1, 0.3, 0.5, 0.7, 0.8, 0.9, 0.95, 0.98, 0.99];
 const SEEDS: u64 = 3;
 
 /// A seeded set: the pairs and which of them are inliers
@@ -77,6 +77,17 @@ fn main() {
         (
             "gnc gm",
             Box::new(Gnc::new(GncParams::default().with_surrogate(Surrogate::Gm)).unwrap()),
+            Goal::ExactSet,
+        ),
+        ("clique", Box::new(Clique::default()), Goal::ExactSet),
+        (
+            "ransac prune=clique",
+            Box::new(Ransac::default().with_prune(Prune::Clique)),
+            Goal::ExactSet,
+        ),
+        (
+            "gnc prune=clique",
+            Box::new(Gnc::default().with_prune(Prune::Clique)),
             Goal::ExactSet,
         ),
         ("irls huber", irls(Kernel::Huber), Goal::Close),
@@ -148,7 +159,9 @@ fn main() {
     println!(
         "rotation (rad) / translation (mm) distance to Kabsch on the true inliers; ✓ = recovered it"
     );
-    println!("(ransac, gnc: exact inlier set and 1e-9; irls, l1, kabsch: 1e-4 rad and 0.1 mm)\n");
+    println!(
+        "(ransac, gnc, clique: exact inlier set and 1e-9; irls, l1, kabsch: 1e-4 rad and 0.1 mm)\n"
+    );
     print!("| method |");
     for ratio in RATIOS {
         print!(" {:.0} % |", ratio * 100.0);

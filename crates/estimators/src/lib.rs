@@ -16,6 +16,7 @@
 //! | `ransac` | [`Ransac`] | MSAC consensus, local optimisation and a least-squares refit on the inliers (Fischler & Bolles 1981; Torr & Zisserman 2000; Chum et al. 2003) | 3 | no | gross outliers and a known noise level: finds the inlier set exactly, exhaustive for up to 32 pairs |
 //! | `gnc` | [`Gnc`] | truncated least squares (or Geman–McClure) by graduated non-convexity (Yang et al. 2020) | 3 | no | gross outliers and a known noise bound, deterministically |
 //! | `irls` | [`Irls`] | an M-estimator (Huber, Cauchy, Geman–McClure, Tukey, Welsch, L1) by iteratively reweighted least squares (Holland & Welsch 1977) | 3 | no | a minority of outliers and no known noise level |
+//! | `clique` | [`robust::Clique`] | maximum-clique pruning of the pairs whose distances agree between the frames, then GNC-TLS and a least-squares refit (Yang, Shi & Carlone 2021, TEASER; Rossi et al. 2015, PMC) | 3 | no | most pairs wrong (automatic matching), up to 99 % outliers; no noise level needed |
 //! | `minimax` | [`Minimax`] | the smallest worst residual, by second-order-cone programs (clarabel) | 3 | no | a tolerance cell: every seat within ±x mm |
 //! | `l1` | [`L1`] | the smallest sum of distances, by second-order-cone programs | 3 | no | an independent check of `irls` with the L1 kernel |
 //!
@@ -37,7 +38,8 @@
 //! - **Some pairs may be wrong** (a mis-docked seat, a typo, a lost tracker):
 //!   `ransac` with `threshold` a few times the noise, or `gnc` with the same
 //!   figure as `noise-bound`; both return the inlier mask and the least-squares
-//!   fit on the inliers. See [`robust`] for all five robust methods.
+//!   fit on the inliers. Most pairs wrong (automatic matching): `clique`, or
+//!   `prune=clique` on either. See [`robust`] for all six robust methods.
 //! - **A tolerance to meet:** `minimax` minimises the worst residual instead of
 //!   the RMS.
 //! - **A second opinion:** `horn` reaches the same optimum as `kabsch` through a

@@ -133,9 +133,9 @@ fn unknown_method_lists_the_known_ones() {
     };
     assert_eq!(name, "icp");
     let expected = if cfg!(feature = "convex") {
-        "three-point, kabsch, umeyama, horn, ransac, gnc, irls, minimax, l1"
+        "three-point, kabsch, umeyama, horn, ransac, gnc, irls, clique, minimax, l1"
     } else {
-        "three-point, kabsch, umeyama, horn, ransac, gnc, irls"
+        "three-point, kabsch, umeyama, horn, ransac, gnc, irls, clique"
     };
     assert_eq!(known, expected);
     assert!(error.to_string().contains("kabsch"));

@@ -161,6 +161,82 @@ impl Columns {
     }
 }
 
+/// One row's upper triangle: what [`UpperRow::fill`] writes.
+struct UpperRow<'a> {
+    columns: &'a Columns,
+    half_widths: &'a [f64],
+    usable_words: &'a [u64],
+    i: usize,
+    n: usize,
+}
+
+impl UpperRow<'_> {
+    /// The words of row `i` for the columns after `i`.
+    #[inline(always)]
+    fn fill(&self, row: &mut [u64]) {
+        let (i, n) = (self.i, self.n);
+        let mut flags = [0u8; 64];
+        for w in (i + 1) / 64..row.len() {
+            let start = (64 * w).max(i + 1);
+            let end = (64 * (w + 1)).min(n);
+            self.columns
+                .consistent_run(i, start, end, self.half_widths, &mut flags);
+            let mut packed = 0u64;
+            for (k, &flag) in flags[..end - start].iter().enumerate() {
+                packed |= u64::from(flag) << k;
+            }
+            row[w] = (packed << (start - 64 * w)) & self.usable_words[w];
+        }
+    }
+}
+
+/// Where the row loop runs: compiled for AVX2 when the CPU has it (through
+/// pulp's safe feature tokens, as [`crate::parallel`] does: four `f64` a lane
+/// instead of two), else the portable build. Without fused multiply–adds
+/// (Rust never contracts them on its own), so both give the same bits.
+#[derive(Clone, Copy)]
+enum RowSimd {
+    Portable,
+    #[cfg(target_arch = "x86_64")]
+    Avx2(pulp::x86::V3),
+}
+
+impl RowSimd {
+    fn detect() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(simd) = pulp::x86::V3::try_new() {
+            return RowSimd::Avx2(simd);
+        }
+        RowSimd::Portable
+    }
+
+    fn fill(self, row: &UpperRow<'_>, words: &mut [u64]) {
+        match self {
+            RowSimd::Portable => row.fill(words),
+            #[cfg(target_arch = "x86_64")]
+            RowSimd::Avx2(simd) => simd.vectorize(FillTask { row, words }),
+        }
+    }
+}
+
+/// [`UpperRow::fill`] as a value that `V3::vectorize` calls inside a function
+/// compiled with the AVX2 target features.
+#[cfg(target_arch = "x86_64")]
+struct FillTask<'a, 'b> {
+    row: &'a UpperRow<'b>,
+    words: &'a mut [u64],
+}
+
+#[cfg(target_arch = "x86_64")]
+impl pulp::NullaryFnOnce for FillTask<'_, '_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn call(self) {
+        self.row.fill(self.words);
+    }
+}
+
 /// Each pair's share of the tolerance: `c̄` for a uniform bound (tolerance
 /// `2 c̄`), its own bound otherwise (tolerance `c̄ᵢ + c̄ⱼ`).
 fn half_widths(n: usize, bounds: PairBounds<'_>) -> Vec<f64> {
@@ -258,20 +334,19 @@ impl ConsistencyGraph {
             }
             let mut bits = vec![0u64; n * words];
             // The upper triangle (j > i) row by row, then mirrored: half the checks.
+            let simd = RowSimd::detect();
             let fill = |(i, row): (usize, &mut [u64])| {
-                if !counts(i) {
-                    return;
-                }
-                let mut flags = [0u8; 64];
-                for w in (i + 1) / 64..words {
-                    let start = (64 * w).max(i + 1);
-                    let end = (64 * (w + 1)).min(n);
-                    columns.consistent_run(i, start, end, &half_widths, &mut flags);
-                    let mut packed = 0u64;
-                    for (k, &flag) in flags[..end - start].iter().enumerate() {
-                        packed |= u64::from(flag) << k;
-                    }
-                    row[w] = (packed << (start - 64 * w)) & usable_words[w];
+                if counts(i) {
+                    simd.fill(
+                        &UpperRow {
+                            columns: &columns,
+                            half_widths: &half_widths,
+                            usable_words: &usable_words,
+                            i,
+                            n,
+                        },
+                        row,
+                    );
                 }
             };
             if words > 0 {
