@@ -165,6 +165,8 @@ impl Columns {
 struct UpperRow<'a> {
     columns: &'a Columns,
     half_widths: &'a [f64],
+    /// The columns that may be set (the usable pairs, or the row of a looser
+    /// graph): the result is masked by them, and their zero words skipped.
     usable_words: &'a [u64],
     i: usize,
     n: usize,
@@ -177,6 +179,10 @@ impl UpperRow<'_> {
         let (i, n) = (self.i, self.n);
         let mut flags = [0u8; 64];
         for w in (i + 1) / 64..row.len() {
+            if self.usable_words[w] == 0 {
+                row[w] = 0;
+                continue;
+            }
             let start = (64 * w).max(i + 1);
             let end = (64 * (w + 1)).min(n);
             self.columns
@@ -424,20 +430,22 @@ impl ConsistencyGraph {
         let tolerance = |i: usize, j: usize| half_widths[i] + half_widths[j];
         let adjacency = match &self.adjacency {
             Adjacency::Dense { words, bits } => {
+                // The upper triangle under the tighter bound, masked by the old
+                // row (its zero words skipped), then mirrored.
                 let words = *words;
-                let mut kept = bits.clone();
+                let mut kept = vec![0u64; bits.len()];
+                let simd = RowSimd::detect();
                 let filter = |(i, row): (usize, &mut [u64])| {
-                    for (w, word) in row.iter_mut().enumerate() {
-                        let mut remaining = *word;
-                        while remaining != 0 {
-                            let bit = remaining.trailing_zeros() as usize;
-                            remaining &= remaining - 1;
-                            let j = 64 * w + bit;
-                            if !columns.consistent(i, j, tolerance(i, j)) {
-                                *word &= !(1u64 << bit);
-                            }
-                        }
-                    }
+                    simd.fill(
+                        &UpperRow {
+                            columns: &columns,
+                            half_widths: &half_widths,
+                            usable_words: &bits[i * words..(i + 1) * words],
+                            i,
+                            n,
+                        },
+                        row,
+                    );
                 };
                 if words > 0 {
                     if n >= PARALLEL_ROWS {
@@ -446,6 +454,7 @@ impl ConsistencyGraph {
                         kept.chunks_mut(words).enumerate().for_each(filter);
                     }
                 }
+                mirror_upper_triangle(&mut kept, n, words);
                 Adjacency::Dense { words, bits: kept }
             }
             Adjacency::Sparse { .. } => {

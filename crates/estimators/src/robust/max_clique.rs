@@ -3,18 +3,21 @@
 //! algorithms with applications to network analysis", SIAM J. Sci. Comput.
 //! 37(5), 2015), with a greedy start and a deterministic work cap.
 //!
-//! 1. **Degeneracy order** (k-cores, Batagelj & Zaversnik, "An O(m) algorithm
-//!    for cores decomposition of networks", 2003): vertices are peeled by
-//!    smallest remaining degree; a vertex's *core number* `κ(v)` is its degree
-//!    when peeled, and it has at most `κ(v)` neighbours peeled after it. A
-//!    clique of `s` vertices lies in the `(s − 1)`-core, so a vertex with
-//!    `κ(v) + 1 ≤ |best|` cannot be in a larger clique.
-//! 2. **Greedy start** (PMC's heuristic): from each vertex, highest core first
-//!    and only while `κ(v) + 1 > |best|`, grow a clique by repeatedly adding the
-//!    candidate of highest core number. On a consistency graph with a dominant
-//!    inlier clique this already finds it, and the cores then prune nearly
-//!    everything else.
-//! 3. **Branch and bound**: every clique is searched from its vertex peeled
+//! 1. **Greedy start** (PMC's heuristic, keyed by degree): from each vertex,
+//!    highest degree first and only while its degree can beat the best, grow a
+//!    clique by repeatedly adding the candidate of highest degree. On a
+//!    consistency graph with a dominant inlier clique this already finds it.
+//! 2. **Peeling**: a clique of `s + 1` vertices lies in the `s`-core, so every
+//!    vertex with fewer than `|best|` neighbours among the survivors is removed,
+//!    for the cost of its own edges. When no more than `|best|` vertices
+//!    survive, the greedy clique is proven maximum without any search (at 50 %
+//!    outliers of 1 000 pairs, the inliers are all that survive).
+//! 3. **Degeneracy order** of the survivors (k-cores, Batagelj & Zaversnik,
+//!    "An O(m) algorithm for cores decomposition of networks", 2003): vertices
+//!    are peeled by smallest remaining degree; a vertex's *core number* `κ(v)`
+//!    is its degree when peeled, and it has at most `κ(v)` neighbours peeled
+//!    after it.
+//! 4. **Branch and bound**: every clique is searched from its vertex peeled
 //!    first, among that vertex's later neighbours of core number `≥ |best|`
 //!    (at most `κ(v)` of them: the graph's *degeneracy* bounds every
 //!    subproblem). Each subproblem is a dense bit matrix, searched as in
@@ -51,8 +54,10 @@ pub struct CliqueResult {
     pub nodes: u64,
     /// The size of the greedy start.
     pub greedy_size: usize,
-    /// The graph's degeneracy (largest core number) over the searched vertices.
-    pub degeneracy: usize,
+    /// The vertices left for branch and bound once those that cannot be in a
+    /// clique larger than the greedy one were peeled (0 when the peeling alone
+    /// proved the greedy clique maximum).
+    pub searched: usize,
 }
 
 /// The maximum clique of `graph` among the vertices not `excluded`, within
@@ -83,44 +88,83 @@ pub fn maximum_clique(
     max_nodes: u64,
 ) -> CliqueResult {
     let n = graph.len();
+    let excluded_any = excluded.is_some_and(|excluded| excluded.iter().any(|&x| x));
     let skip =
         |v: usize| excluded.is_some_and(|excluded| excluded.get(v).copied().unwrap_or(false));
-    let Cores { core, order } = cores(graph, &skip);
-    let mut position = vec![0usize; n];
-    for (k, &v) in order.iter().enumerate() {
-        position[v] = k;
-    }
-    let degeneracy = order.iter().map(|&v| core[v]).max().unwrap_or(0);
+    let degree: Vec<usize> = (0..n)
+        .map(|v| {
+            if skip(v) {
+                0
+            } else if !excluded_any {
+                graph.degree(v)
+            } else {
+                graph.neighbours(v).filter(|&u| !skip(u)).count()
+            }
+        })
+        .collect();
 
-    // The greedy start, highest core first.
-    let mut best: Vec<usize> = order.first().map(|&v| vec![v]).unwrap_or_default();
+    // The greedy start, highest degree first, from vertices not already in the
+    // best clique (from a member it would mostly find the same one again).
+    let mut by_degree: Vec<usize> = (0..n).filter(|&v| !skip(v)).collect();
+    by_degree.sort_by(|&a, &b| degree[b].cmp(&degree[a]).then(a.cmp(&b)));
+    let mut best: Vec<usize> = by_degree.first().map(|&v| vec![v]).unwrap_or_default();
+    let mut in_best = vec![false; n];
     let mut candidates: Vec<usize> = Vec::new();
-    for &v in order.iter().rev() {
-        if core[v] < best.len() {
-            break; // The order is by core number: no later vertex can do better.
+    for &v in &by_degree {
+        if degree[v] < best.len() {
+            break; // Sorted by degree: no later vertex is in a larger clique.
+        }
+        if in_best[v] {
+            continue;
         }
         candidates.clear();
         candidates.extend(
             graph
                 .neighbours(v)
-                .filter(|&u| !skip(u) && core[u] >= best.len()),
+                .filter(|&u| !skip(u) && degree[u] >= best.len()),
         );
         let mut clique = vec![v];
         while !candidates.is_empty() {
             let (at, &u) = candidates
                 .iter()
                 .enumerate()
-                .max_by(|(ia, a), (ib, b)| core[**a].cmp(&core[**b]).then(ib.cmp(ia)))
+                .max_by(|(ia, a), (ib, b)| degree[**a].cmp(&degree[**b]).then(ib.cmp(ia)))
                 .expect("not empty");
             candidates.swap_remove(at);
             clique.push(u);
             candidates.retain(|&w| graph.is_adjacent(u, w));
         }
         if clique.len() > best.len() {
+            in_best.iter_mut().for_each(|x| *x = false);
+            for &u in &clique {
+                in_best[u] = true;
+            }
             best = clique;
         }
     }
     let greedy_size = best.len();
+
+    // Only the |best|-core can hold a larger clique: peel the rest (each peeled
+    // vertex costs its degree, so a dominant clique costs nothing here). When
+    // no more than |best| vertices remain, the greedy clique is maximum.
+    let alive = peel_below(graph, &skip, &degree, best.len());
+    let remaining = alive.iter().filter(|&&alive| alive).count();
+    if remaining <= best.len() {
+        best.sort_unstable();
+        return CliqueResult {
+            members: best,
+            proven_maximum: true,
+            nodes: 0,
+            greedy_size,
+            searched: 0,
+        };
+    }
+    let searched = |v: usize| !skip(v) && alive[v];
+    let Cores { core, order } = cores(graph, &|v| !searched(v));
+    let mut position = vec![0usize; n];
+    for (k, &v) in order.iter().enumerate() {
+        position[v] = k;
+    }
 
     // Branch and bound from every vertex, among its later neighbours.
     let mut search = Search {
@@ -164,8 +208,39 @@ pub fn maximum_clique(
         proven_maximum: !search.aborted,
         nodes: search.nodes,
         greedy_size,
-        degeneracy,
+        searched: remaining,
     }
+}
+
+/// Which vertices survive peeling every vertex with fewer than `threshold`
+/// surviving neighbours (the `threshold`-core), from the starting `degree`s.
+fn peel_below(
+    graph: &ConsistencyGraph,
+    skip: &dyn Fn(usize) -> bool,
+    degree: &[usize],
+    threshold: usize,
+) -> Vec<bool> {
+    let n = graph.len();
+    let mut remaining = degree.to_vec();
+    let mut alive: Vec<bool> = (0..n).map(|v| !skip(v)).collect();
+    let mut stack: Vec<usize> = (0..n)
+        .filter(|&v| alive[v] && remaining[v] < threshold)
+        .collect();
+    for &v in &stack {
+        alive[v] = false;
+    }
+    while let Some(v) = stack.pop() {
+        for u in graph.neighbours(v) {
+            if alive[u] {
+                remaining[u] -= 1;
+                if remaining[u] < threshold {
+                    alive[u] = false;
+                    stack.push(u);
+                }
+            }
+        }
+    }
+    alive
 }
 
 /// Core numbers and the peeling (degeneracy) order of the vertices not skipped.

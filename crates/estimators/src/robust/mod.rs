@@ -10,12 +10,25 @@
 //! |---|---|---|---|---|
 //! | `ransac` | [`Ransac`] | MSAC `Σ min(rᵢ², τ²)`, then least squares on the inliers | above 95 % outliers | contaminated data with a known noise level; the exact inlier set; exhaustive for up to 32 pairs |
 //! | `gnc` | [`Gnc`] | truncated least squares (or Geman–McClure) by graduated non-convexity | above 95 % | the same, deterministic, with the noise level as `noise-bound` |
+//! | `clique` | [`Clique`] | nothing at first: keeps the maximum clique of pairs whose distances agree between the frames, then truncated least squares (GNC-TLS) and least squares on the inliers | above 99 % (not reached) | most pairs wrong (automatic matching, a scan against a CAD model); no noise level needed (`noise-bound=auto`) |
 //! | `irls` | [`Irls`] | `Σ ρ(rᵢ/s)` for a robust kernel, scale from the data | 50 % (redescending kernels); 90 % (L1) | a minority of outliers and no known noise level; soft weights |
 //! | `minimax` | [`Minimax`] | `max rᵢ`, by second-order-cone programs | not robust: trusts every pair | a tolerance cell: the smallest worst-case residual ("every seat within ±x mm") |
 //! | `l1` | [`L1`] | `Σ rᵢ`, by second-order-cone programs | 90 % | an independent check of `irls` with the L1 kernel |
 //!
 //! `minimax`, `l1` and [`socp`] need the default-on `convex` feature (the
 //! cone-program solver, clarabel; see the crate's "Crate features").
+//!
+//! **Pruning.** A rigid motion keeps distances, so before any fit the pairs can
+//! be cut to the largest set whose distances agree pairwise in the two frames
+//! ([`consistency_graph`], [`max_clique`], [`prune`]; Yang, Shi & Carlone's
+//! TEASER, 2021). `clique` always does this; `ransac`, `gnc` and `irls` do it
+//! with `prune=clique` ([`Ransac::with_prune`], [`Gnc::with_prune`],
+//! [`Irls::with_prune`]), which carries each of them to 99 % outliers. The
+//! graph's `n²/2` checks make it slower than sampling at low outlier rates
+//! (see the README's performance table). A second rigid motion shared by a
+//! cluster of outliers is the hard case: the larger set is kept, and
+//! [`Warning::AmbiguousConsensus`](framereg_core::Warning::AmbiguousConsensus)
+//! says when the two are near the same size.
 //!
 //! The breakdown points are those of the `robust_outliers` example: 1 000 pairs
 //! in a 1 m cube, 0.1 mm noise, outliers uniform in the work volume, "recovered"
@@ -38,8 +51,9 @@
 //!
 //! The modules underneath are public for composite methods and benchmarks:
 //! [`sampler`] (a seeded, splittable PRNG and minimal samples), [`scoring`] (the
-//! MSAC pass), [`kernels`] (the M-estimator losses) and [`socp`] (the parameters
-//! of the cone-program scheme).
+//! MSAC pass), [`kernels`] (the M-estimator losses), [`socp`] (the parameters
+//! of the cone-program scheme), and [`consistency_graph`], [`max_clique`] and
+//! [`prune`] (the pruning).
 //!
 //! [`Registration::inliers`]: framereg_core::Registration::inliers
 //! [`Registration::weights`]: framereg_core::Registration::weights
