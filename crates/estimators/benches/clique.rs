@@ -21,7 +21,7 @@ use std::time::Duration;
 use criterion::Criterion;
 use framereg_bench::ratio_timer::RatioTimer;
 use framereg_bench::scenario::Contaminated;
-use framereg_core::{Estimator, Problem};
+use framereg_core::Estimator;
 use framereg_estimators::robust::consistency_graph::{ConsistencyGraph, PairBounds};
 use framereg_estimators::robust::max_clique::{DEFAULT_MAX_NODES, maximum_clique};
 use framereg_estimators::robust::{Clique, Ransac};
