@@ -277,11 +277,11 @@ impl ConsistencyGraph {
     ///     PointPair::from_arrays([0.0, 0.0, 0.0], [10.0, 0.0, 0.0]),
     ///     PointPair::from_arrays([100.0, 0.0, 0.0], [110.0, 0.0, 0.0]),
     ///     PointPair::from_arrays([0.0, 100.0, 0.0], [10.0, 100.0, 0.0]),
-    ///     PointPair::from_arrays([0.0, 0.0, 100.0], [15.0, 0.0, 100.0]),
+    ///     PointPair::from_arrays([0.0, 0.0, 100.0], [10.0, 0.0, 105.0]),
     /// ];
     /// let graph = ConsistencyGraph::build(&pairs, PairBounds::Uniform(0.5), None)?;
     /// assert!(graph.is_adjacent(0, 1) && graph.is_adjacent(1, 2));
-    /// assert!(!graph.is_adjacent(0, 3) && graph.degree(3) < 3);
+    /// assert!(!graph.is_adjacent(0, 3) && graph.degree(3) == 0);
     /// # Ok::<(), framereg_core::RegistrationError>(())
     /// ```
     pub fn build(
