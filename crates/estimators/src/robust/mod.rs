@@ -8,9 +8,9 @@
 //!
 //! | name | type | what it minimises | breaks down at (accuracy set) | use it when |
 //! |---|---|---|---|---|
-//! | `ransac` | [`Ransac`] | MSAC `Σ min(rᵢ², τ²)`, then least squares on the inliers | above 95 % outliers | contaminated data with a known noise level; the exact inlier set; exhaustive for up to 32 pairs |
-//! | `gnc` | [`Gnc`] | truncated least squares (or Geman–McClure) by graduated non-convexity | above 95 % | the same, deterministic, with the noise level as `noise-bound` |
-//! | `clique` | [`Clique`] | nothing at first: keeps the maximum clique of pairs whose distances agree between the frames, then truncated least squares (GNC-TLS) and least squares on the inliers | above 99 % (not reached) | most pairs wrong (automatic matching, a scan against a CAD model); no noise level needed (`noise-bound=auto`) |
+//! | `ransac` | [`Ransac`] | MSAC `Σ min(rᵢ², τ²)`, then least squares on the inliers | 98 % outliers | contaminated data with a known noise level; the exact inlier set; exhaustive for up to 32 pairs |
+//! | `gnc` | [`Gnc`] | truncated least squares (or Geman–McClure) by graduated non-convexity | 98 % | the same, deterministic, with the noise level as `noise-bound` |
+//! | `clique` | [`Clique`] | truncated least squares (GNC-TLS) over the maximum clique of pairs whose distances agree between the frames, then least squares on the inliers | not reached at 99 % (nor is it for `ransac` and `gnc` with `prune=clique`) | most pairs wrong (automatic matching, a scan against a CAD model); no noise level needed (`noise-bound=auto`) |
 //! | `irls` | [`Irls`] | `Σ ρ(rᵢ/s)` for a robust kernel, scale from the data | 50 % (redescending kernels); 90 % (L1) | a minority of outliers and no known noise level; soft weights |
 //! | `minimax` | [`Minimax`] | `max rᵢ`, by second-order-cone programs | not robust: trusts every pair | a tolerance cell: the smallest worst-case residual ("every seat within ±x mm") |
 //! | `l1` | [`L1`] | `Σ rᵢ`, by second-order-cone programs | 90 % | an independent check of `irls` with the L1 kernel |
@@ -31,9 +31,10 @@
 //! says when the two are near the same size.
 //!
 //! The breakdown points are those of the `robust_outliers` example: 1 000 pairs
-//! in a 1 m cube, 0.1 mm noise, outliers uniform in the work volume, "recovered"
-//! meaning the exact inlier set and Kabsch-on-inliers to 1e-9 (`ransac`, `gnc`) or
-//! within 1e-4 rad and 0.1 mm of it (the others). Uniform outliers are the kind a
+//! in a 1 m cube, 0.1 mm noise, outliers uniform in the work volume, from 10 %
+//! to 99 %, "recovered" meaning the exact inlier set and Kabsch-on-inliers to
+//! 1e-9 (`ransac`, `gnc`, `clique`) or within 1e-4 rad and 0.1 mm of it (the
+//! others). Uniform outliers are the kind a
 //! mis-docked seat or a typo produces; outliers that agree with each other (a
 //! second, consistent transform) are harder for `gnc` and `irls`, whose early
 //! iterations average over all pairs, than for `ransac`, which only ever fits
