@@ -443,7 +443,7 @@ fn a_far_row_switched_off_with_weight_zero_costs_no_digits() {
 #[test]
 fn a_gross_blunder_in_the_first_target_is_named_or_rejected() {
     let mut rng = rng(19);
-    let robust = ["ransac", "gnc", "irls"];
+    let robust = ["ransac", "gnc", "irls", "clique"];
     for info in framereg_estimators::registry::methods() {
         let name = info.name.as_str();
         let estimator = framereg_estimators::registry::create(name, &[]).unwrap();

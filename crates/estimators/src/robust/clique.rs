@@ -18,7 +18,8 @@
 //!
 //! The clique removes outliers at rates no sampling survives: at 99 % outliers
 //! of 1 000 pairs a minimal sample is all-inlier once in a million draws, but
-//! the ten inliers form a clique of ten among chance cliques of three or four.
+//! the ten inliers still form the largest clique (the largest disjoint one is
+//! reported as `clique_runner_up`).
 //! The result reports the clique (`clique_size`, `clique_noise_bound`,
 //! `clique_proven_maximum`, `clique_runner_up`, … in `diagnostics.extra`), the
 //! inlier mask and GNC's weights in input order, and

@@ -26,9 +26,11 @@
 //!    spread (the median distance of the points from their coordinate-wise
 //!    median, the smaller of the two frames): 5 mm in a 1 m cell. It assumes
 //!    the noise is below that, which any registration worth doing meets. The
-//!    clique of this looser graph holds the inliers and a few chance members;
-//!    random outliers stay far smaller (at 99 % outliers of 1 000 pairs in a
-//!    1 m cube, the ten inliers against chance cliques of about four).
+//!    clique of this looser graph holds the inliers and perhaps a few chance
+//!    members: an outlier is consistent with a given pair with a probability of
+//!    about `4 c̄ / (the spread of the distances)` (a few percent at 5 mm in a
+//!    1 m cube), so chance cliques stay small while the inliers' grows with
+//!    their number.
 //! 2. **The scale of that clique**: the Kabsch fit of its pairs, the median of
 //!    their residuals over 1.5382 (the median of a χ with three degrees of
 //!    freedom, so that it estimates the per-axis σ of Gaussian noise), inflated
@@ -37,10 +39,11 @@
 //!    [`NOISE_BOUND_SCALES`]` · σ` (6σ: a χ₃ beyond 6 has probability 1e-7,
 //!    so no inlier of a million-pair set is cut, and heavy-tailed noise keeps
 //!    some room), never below [`ROUNDING_FLOOR`] of the spread (noise-free data).
-//! 3. **The graph at that bound**, a subgraph of the coarse one (only its edges
-//!    are re-checked), and its maximum clique is the result. When the bound
-//!    comes out above the coarse one (noise over 1 % of the spread), the graph
-//!    is rebuilt at it instead.
+//! 3. **The graph at that bound**, a subgraph of the coarse one (the coarse
+//!    rows' empty words are skipped, the rest re-checked and masked by them),
+//!    and its maximum clique is the result. When the bound comes out above the
+//!    coarse one (noise over 1 % of the spread), the graph is rebuilt at it
+//!    instead.
 //!
 //! Why not from the pairwise distance differences alone? At 99 % outliers the
 //! inlier–inlier differences are one in ten thousand of them, below any robust
