@@ -5,8 +5,9 @@
 //! index`). For each rate, the worst over the seeds of the rotation (rad) and
 //! translation (mm, at the cube's centre) distance from Kabsch on the true
 //! inliers, how many sets had their inlier set recovered exactly, the derived
-//! noise bound, and the time of one `estimate` (release, one call, median of
-//! the seeds).
+//! noise bound, the largest clique disjoint from the one kept (the outliers'
+//! chance cliques), and the time of one `estimate` (release, one call, median
+//! of the seeds).
 //!
 //! The default test (`tests/robust_clique.rs`) runs a smaller version in debug.
 //!
@@ -33,14 +34,15 @@ fn distance(a: &Isometry3, b: &Isometry3) -> (f64, f64) {
 
 fn main() {
     println!(
-        "| outliers | worst rotation (rad) | worst translation (mm) | exact inlier sets | derived bound (mm) | clique proven maximum | median time (ms) |"
+        "| outliers | worst rotation (rad) | worst translation (mm) | exact inlier sets | derived bound (mm) | clique proven maximum | largest disjoint clique | median time (ms) |"
     );
-    println!("|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|");
     let method = Clique::default();
     for (column, &rate) in RATES.iter().enumerate() {
         let (mut rotation, mut translation) = (0.0f64, 0.0f64);
         let mut exact = 0;
         let mut proven = 0;
+        let mut runner_up = 0.0f64;
         let mut bounds = Vec::new();
         let mut times = Vec::new();
         for seed in 0..SEEDS {
@@ -57,11 +59,12 @@ fn main() {
             let extra = &registration.report.iteration().unwrap().extra;
             bounds.push(extra["clique_noise_bound"]);
             proven += u32::from(extra["clique_proven_maximum"] == 1.0);
+            runner_up = runner_up.max(extra["clique_runner_up"]);
         }
         times.sort_by(f64::total_cmp);
         bounds.sort_by(f64::total_cmp);
         println!(
-            "| {:.0} % | {rotation:.1e} | {translation:.1e} | {exact}/{SEEDS} | {:.3}–{:.3} | {proven}/{SEEDS} | {:.2} |",
+            "| {:.0} % | {rotation:.1e} | {translation:.1e} | {exact}/{SEEDS} | {:.3}–{:.3} | {proven}/{SEEDS} | {runner_up} | {:.2} |",
             rate * 100.0,
             bounds[0],
             bounds[bounds.len() - 1],

@@ -18,8 +18,9 @@
 //!
 //! The clique removes outliers at rates no sampling survives: at 99 % outliers
 //! of 1 000 pairs a minimal sample is all-inlier once in a million draws, but
-//! the ten inliers still form the largest clique (the largest disjoint one is
-//! reported as `clique_runner_up`).
+//! the ten inliers form a clique of ten while no clique disjoint from it has
+//! more than three pairs (the `clique_outliers` example, five seeds; the
+//! result reports it as `clique_runner_up`).
 //! The result reports the clique (`clique_size`, `clique_noise_bound`,
 //! `clique_proven_maximum`, `clique_runner_up`, … in `diagnostics.extra`), the
 //! inlier mask and GNC's weights in input order, and
