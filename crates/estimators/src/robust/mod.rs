@@ -8,8 +8,9 @@
 //!
 //! | name | type | what it minimises | breaks down at (accuracy set) | use it when |
 //! |---|---|---|---|---|
-//! | `ransac` | [`Ransac`] | MSAC `Σ min(rᵢ², τ²)`, then least squares on the inliers | above 95 % outliers (τ given); 80 % (τ from the data) | contaminated data; the exact inlier set; exhaustive for up to 32 pairs |
-//! | `gnc` | [`Gnc`] | truncated least squares (or Geman–McClure) by graduated non-convexity | above 95 % (bound given); 80 % (from the data) | the same, deterministic once the bound is known |
+//! | `ransac` | [`Ransac`] | MSAC `Σ min(rᵢ², τ²)`, then least squares on the inliers | 98 % outliers (τ given); 80 % (τ from the data) | contaminated data; the exact inlier set; exhaustive for up to 32 pairs |
+//! | `gnc` | [`Gnc`] | truncated least squares (or Geman–McClure) by graduated non-convexity | 98 % (bound given); 80 % (from the data) | the same, deterministic once the bound is known |
+//! | `clique` | [`Clique`] | truncated least squares (GNC-TLS) over the maximum clique of pairs whose distances agree between the frames, then least squares on the inliers | not reached at 99 % (nor is it for `ransac` and `gnc` with `prune=clique`) | most pairs wrong (automatic matching, a scan against a CAD model); no noise level needed (`noise-bound=auto`) |
 //! | `irls` | [`Irls`] | `Σ ρ(rᵢ/s)` for a robust kernel, scale from the data, then least squares on the inliers | 50 % (redescending kernels); 90 % (L1) | a minority of outliers; soft weights |
 //! | `minimax` | [`Minimax`] | `max rᵢ`, by second-order-cone programs | not robust: trusts every pair | a tolerance cell: the smallest worst-case residual ("every seat within ±x mm") |
 //! | `l1` | [`L1`] | `Σ rᵢ`, by second-order-cone programs | 90 % | an independent check of `irls` with the L1 kernel |
@@ -35,10 +36,23 @@
 //! outliers (the 20 % order statistic of [`scale`]; tested at 70 %): beyond
 //! that, give the threshold.
 //!
+//! **Pruning.** A rigid motion keeps distances, so before any fit the pairs can
+//! be cut to the largest set whose distances agree pairwise in the two frames
+//! ([`consistency_graph`], [`max_clique`], [`prune`]; Yang, Shi & Carlone's
+//! TEASER, 2021). `clique` always does this; `ransac`, `gnc` and `irls` do it
+//! with `prune=clique` ([`Ransac::with_prune`], [`Gnc::with_prune`],
+//! [`Irls::with_prune`]), which carries each of them to 99 % outliers. The
+//! graph's `n²/2` checks make it slower than sampling at low outlier rates
+//! (see the README's performance table). A second rigid motion shared by a
+//! cluster of outliers is the hard case: the larger set is kept, and
+//! [`Warning::AmbiguousConsensus`](framereg_core::Warning::AmbiguousConsensus)
+//! says when the two are near the same size.
+//!
 //! The breakdown points are those of the `robust_outliers` example: 1 000 pairs
-//! in a 1 m cube, 0.1 mm noise, outliers uniform in the work volume, "recovered"
-//! meaning the exact inlier set and Kabsch-on-inliers to 1e-9 (`ransac`, `gnc`) or
-//! within 1e-4 rad and 0.1 mm of it (the others). Uniform outliers are the kind a
+//! in a 1 m cube, 0.1 mm noise, outliers uniform in the work volume, from 10 %
+//! to 99 %, "recovered" meaning the exact inlier set and Kabsch-on-inliers to
+//! 1e-9 (`ransac`, `gnc`, `clique`) or within 1e-4 rad and 0.1 mm of it (the
+//! others). Uniform outliers are the kind a
 //! mis-docked seat or a typo produces; outliers that agree with each other (a
 //! second, consistent transform) are harder for `gnc` and `irls`, whose early
 //! iterations average over all pairs, than for `ransac`, which only ever fits
@@ -56,8 +70,9 @@
 //!
 //! The modules underneath are public for composite methods and benchmarks:
 //! [`sampler`] (a seeded, splittable PRNG and minimal samples), [`scoring`] (the
-//! MSAC pass), [`kernels`] (the M-estimator losses) and [`socp`] (the parameters
-//! of the cone-program scheme).
+//! MSAC pass), [`kernels`] (the M-estimator losses), [`socp`] (the parameters
+//! of the cone-program scheme), and [`consistency_graph`], [`max_clique`] and
+//! [`prune`] (the pruning).
 //!
 //! [`Registration::inliers`]: framereg_core::Registration::inliers
 //! [`Registration::weights`]: framereg_core::Registration::weights
@@ -93,15 +108,19 @@
 //! # Ok::<(), framereg_core::RegistrationError>(())
 //! ```
 
+pub mod clique;
 pub(crate) mod common;
+pub mod consistency_graph;
 pub mod contradiction;
 pub mod gnc;
 pub mod irls;
 pub mod kernels;
 #[cfg(feature = "convex")]
 pub mod l1;
+pub mod max_clique;
 #[cfg(feature = "convex")]
 pub mod minimax;
+pub mod prune;
 pub mod ransac;
 pub mod sampler;
 pub mod scale;
@@ -110,6 +129,7 @@ pub mod shape;
 #[cfg(feature = "convex")]
 pub mod socp;
 
+pub use clique::{Clique, CliqueParams};
 pub use gnc::{Gnc, GncParams, Surrogate};
 pub use irls::{Irls, IrlsParams, Scale};
 pub use kernels::Kernel;
@@ -117,6 +137,7 @@ pub use kernels::Kernel;
 pub use l1::L1;
 #[cfg(feature = "convex")]
 pub use minimax::Minimax;
+pub use prune::{NoiseBound, Prune};
 pub use ransac::{MinimalMethod, Ransac, RansacParams};
 #[cfg(feature = "convex")]
 pub use socp::SocpParams;
