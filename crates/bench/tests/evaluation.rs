@@ -164,7 +164,7 @@ cases = ["short-hand", "long-hand", "cop"]
 [[method]]
 kind = "local"
 name = "local"
-params = { zones = 4, mode = "blended" }
+params = { zones = 2, mode = "blended" }
 cases = ["seat-grid"]
 
 [[method]]
@@ -331,4 +331,44 @@ fn the_report_folder_holds_every_file_it_links() {
             .contains("framereg-tmp")
     }));
     std::fs::remove_dir_all(&folder).unwrap();
+}
+
+#[test]
+fn robust_methods_with_their_defaults_beat_least_squares_on_the_outlier_scenario() {
+    let config =
+        StudyConfig::from_toml(include_str!("../studies/robust.toml"), "robust.toml").unwrap();
+    let results = run_builtin("outliers", SEED, &config).unwrap();
+    assert!(results.failures.is_empty(), "{:?}", results.failures);
+    for robot in ["R1", "R2"] {
+        let kabsch = results.find(robot, "seat-grid", "kabsch").unwrap();
+        for method in ["ransac", "gnc", "irls", "l1"] {
+            let robust = results.find(robot, "seat-grid", method).unwrap();
+            assert!(
+                robust.translation.mean < 0.2 * kabsch.translation.mean,
+                "{robot} {method}"
+            );
+            assert!(
+                results
+                    .ks_between(robot, &kabsch.key(), &robust.key())
+                    .unwrap()
+                    .significant
+            );
+        }
+    }
+}
+
+#[test]
+fn the_shipped_study_files_parse() {
+    for (name, text) in [
+        (
+            "beyond-the-paper.toml",
+            include_str!("../studies/beyond-the-paper.toml"),
+        ),
+        ("robust.toml", include_str!("../studies/robust.toml")),
+    ] {
+        let config = StudyConfig::from_toml(text, name).unwrap();
+        for (index, spec) in config.methods.iter().enumerate() {
+            framereg_bench::evaluation::build_method(spec, index).unwrap();
+        }
+    }
 }
