@@ -10,6 +10,7 @@ use framereg::core::{Matrix4, RegistrationFile};
 use framereg_fusion::average::{self, Average, Sample};
 
 use super::args::{UnitArgs, parse_param};
+use super::average_checks::{defaults_used, disagreement};
 use super::csv_input::display_name;
 use super::error::{CliError, Location};
 use super::output::{check_files, print, warn, write_atomically};
@@ -193,7 +194,10 @@ pub fn run(args: &AverageArgs) -> Result<(), CliError> {
             other => other,
         })?;
 
-    let warnings = describe_warnings(&mean);
+    let mut warnings = describe_warnings(&mean);
+    let names: Vec<String> = loaded.iter().map(|(name, _, _)| name.clone()).collect();
+    warnings.extend(disagreement(&names, &samples));
+    warnings.extend(defaults_used(&args.method, &args.params));
     let report = AverageReport {
         n_inputs: samples.len(),
         inputs: args.registrations.iter().map(|p| display_name(p)).collect(),

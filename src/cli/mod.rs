@@ -4,6 +4,7 @@
 pub mod args;
 pub mod associate;
 pub mod average;
+pub mod average_checks;
 pub mod completions;
 pub mod convert;
 pub mod cop;
