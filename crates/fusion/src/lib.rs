@@ -72,6 +72,7 @@ pub mod local;
 pub mod model;
 pub mod points;
 pub mod projection;
+pub mod region;
 pub mod se3;
 pub mod warning;
 
