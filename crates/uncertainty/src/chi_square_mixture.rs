@@ -20,8 +20,9 @@
 //! octant suffices; it is integrated by a Gauss–Legendre product rule in `cos θ`
 //! and `φ`. For covariances whose eigenvalue ratio is below about 10⁴ the CDF is
 //! exact to about 10⁻¹⁰; a zero eigenvalue (a degenerate direction) is exact too.
-//! The quantile is found by bisection between the bounds `λ_max χ²₁(p)` and
-//! `λ_max χ²₃(p)`, which always bracket it.
+//! The quantile is found by Newton's method on the CDF (its density comes from
+//! the same pass), safeguarded by the bracket `[λ_max χ²₁(p), λ_max χ²₃(p)]`,
+//! which always holds it.
 
 use std::sync::OnceLock;
 
@@ -30,10 +31,14 @@ use framereg_core::Matrix3;
 use crate::error::UncertaintyError;
 
 /// Gauss–Legendre nodes per angle of the sphere integral.
-const NODES: usize = 64;
+const NODES: usize = 32;
 
-/// Bisection steps of the quantile (the bracket shrinks by 2⁻⁶⁰).
-const BISECTION_STEPS: usize = 60;
+/// Bisection steps of the χ² quantiles (the bracket shrinks by 2⁻⁸⁰).
+const BISECTION_STEPS: usize = 80;
+
+/// The most steps of the safeguarded Newton iteration of the mixture quantile
+/// (it typically stops after 4 to 6).
+const NEWTON_STEPS: usize = 60;
 
 /// `P(Σₖ λₖ zₖ² ≤ x)` for the non-negative `weights` `λ` and independent `zₖ ~ N(0, 1)`.
 ///
@@ -44,35 +49,43 @@ const BISECTION_STEPS: usize = 60;
 /// assert!((p - 0.95).abs() < 1e-9);
 /// ```
 pub fn weighted_chi_square_cdf(weights: [f64; 3], x: f64) -> f64 {
+    cdf_and_density(weights, x).0
+}
+
+/// `P(Σ λₖ zₖ² ≤ x)` and its density at `x`, `E_u[f₃(x/h(u))/h(u)]`, in one pass
+/// over the sphere rule.
+fn cdf_and_density(weights: [f64; 3], x: f64) -> (f64, f64) {
     if x <= 0.0 {
-        return 0.0;
+        return (0.0, 0.0);
     }
     let [a, b, c] = weights.map(|w| w.max(0.0));
     if a + b + c == 0.0 {
-        return 1.0;
+        return (1.0, 0.0);
     }
     let rule = gauss_legendre_unit();
     let half_pi = std::f64::consts::FRAC_PI_2;
-    let mut total = 0.0;
+    let (mut cdf, mut density) = (0.0, 0.0);
     for (&node_phi, &weight_phi) in rule.nodes.iter().zip(&rule.weights) {
         let phi = half_pi * node_phi;
         let (sin_phi, cos_phi) = phi.sin_cos();
         let in_plane = a * cos_phi * cos_phi + b * sin_phi * sin_phi;
-        let mut inner = 0.0;
+        let (mut inner_cdf, mut inner_density) = (0.0, 0.0);
         for (&cos_theta, &weight_theta) in rule.nodes.iter().zip(&rule.weights) {
             let h = (1.0 - cos_theta * cos_theta) * in_plane + c * cos_theta * cos_theta;
-            let value = if h > 0.0 {
-                chi_square_3_cdf(x / h)
+            if h > 0.0 {
+                let t = x / h;
+                inner_cdf += weight_theta * chi_square_3_cdf(t);
+                inner_density += weight_theta * chi_square_3_density(t) / h;
             } else {
-                1.0
-            };
-            inner += weight_theta * value;
+                inner_cdf += weight_theta;
+            }
         }
-        total += weight_phi * inner;
+        cdf += weight_phi * inner_cdf;
+        density += weight_phi * inner_density;
     }
     // The mean over the octant, uniform in φ ∈ [0, π/2] and in cos θ ∈ [0, 1]
     // (Archimedes: the sphere's area is uniform in cos θ).
-    total.clamp(0.0, 1.0)
+    (cdf.clamp(0.0, 1.0), density.max(0.0))
 }
 
 /// The `probability` quantile of `Σₖ λₖ zₖ²` (see [`weighted_chi_square_cdf`]).
@@ -99,17 +112,34 @@ pub fn weighted_chi_square_quantile(
         return Ok(0.0);
     }
     // Σ λₖ zₖ² lies between λ_max z₁² and λ_max χ²₃: so does its quantile.
+    // Newton's method on the CDF, kept inside the shrinking bracket (a step that
+    // leaves it bisects instead).
     let mut low = largest * chi_square_quantile(1, probability);
     let mut high = largest * chi_square_quantile(3, probability);
-    for _ in 0..BISECTION_STEPS {
-        let middle = 0.5 * (low + high);
-        if weighted_chi_square_cdf(weights, middle) < probability {
-            low = middle;
+    let mut x = 0.5 * (low + high);
+    for _ in 0..NEWTON_STEPS {
+        let (cdf, density) = cdf_and_density(weights, x);
+        if cdf < probability {
+            low = x;
         } else {
-            high = middle;
+            high = x;
         }
+        let newton = if density > 0.0 {
+            x - (cdf - probability) / density
+        } else {
+            f64::NAN
+        };
+        let next = if newton > low && newton < high {
+            newton
+        } else {
+            0.5 * (low + high)
+        };
+        if (next - x).abs() <= 1e-13 * x || high - low <= 1e-13 * high {
+            return Ok(next);
+        }
+        x = next;
     }
-    Ok(0.5 * (low + high))
+    Ok(x)
 }
 
 /// The radius that holds a zero-mean Gaussian 3-D error of `covariance` with
@@ -138,6 +168,11 @@ fn chi_square_3_cdf(t: f64) -> f64 {
     regularized_lower_gamma(1.5, 0.5 * t)
 }
 
+/// The χ²₃ density, `√t e^(−t/2) / √(2π)`.
+fn chi_square_3_density(t: f64) -> f64 {
+    (t.sqrt() * (-0.5 * t).exp()) / (2.0 * std::f64::consts::PI).sqrt()
+}
+
 /// `P(χ²_dof ≤ x)`, `dof` = 1, 2 or 3.
 fn chi_square_cdf(dof: u32, x: f64) -> f64 {
     regularized_lower_gamma(0.5 * f64::from(dof), 0.5 * x)
@@ -149,7 +184,7 @@ pub(crate) fn chi_square_quantile(dof: u32, probability: f64) -> f64 {
     while chi_square_cdf(dof, high) < probability {
         high *= 2.0;
     }
-    for _ in 0..BISECTION_STEPS + 20 {
+    for _ in 0..BISECTION_STEPS {
         let middle = 0.5 * (low + high);
         if chi_square_cdf(dof, middle) < probability {
             low = middle;
@@ -322,6 +357,25 @@ mod tests {
             / steps as f64;
         let cdf = weighted_chi_square_cdf([a, b, 0.0], x);
         assert!((cdf - exact).abs() < 1e-9, "{cdf} vs {exact}");
+    }
+
+    #[test]
+    fn mixture_cdf_is_accurate_for_anisotropic_weights() {
+        // The two-term closed form at the 95 % point, for eigenvalue ratios up to 10⁴.
+        for ratio in [1.0, 5.0, 100.0, 1e4] {
+            let (a, b) = (1.0, 1.0 / ratio);
+            let x = weighted_chi_square_quantile([a, b, 0.0], 0.95).unwrap();
+            let steps = 200_000;
+            let exact: f64 = (0..steps)
+                .map(|i| {
+                    let psi = std::f64::consts::TAU * (i as f64 + 0.5) / steps as f64;
+                    let h = a * psi.cos().powi(2) + b * psi.sin().powi(2);
+                    1.0 - (-x / (2.0 * h)).exp()
+                })
+                .sum::<f64>()
+                / steps as f64;
+            assert!((exact - 0.95).abs() < 1e-6, "ratio {ratio}: {exact}");
+        }
     }
 
     #[test]

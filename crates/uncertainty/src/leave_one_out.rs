@@ -137,7 +137,8 @@ pub fn leave_one_out(
     for (i, pair) in pairs.iter().enumerate() {
         let w = weight(i);
         if w > 0.0 {
-            let jacobian = point_jacobian(&((target_from_source * pair.source).coords - mapped_centroid));
+            let jacobian =
+                point_jacobian(&((target_from_source * pair.source).coords - mapped_centroid));
             information += jacobian.transpose() * jacobian * w;
         }
     }
@@ -165,9 +166,8 @@ pub fn leave_one_out(
             let moved = refit * source_centroid - target_from_source * source_centroid;
             let turn = refit.rotation * target_from_source.rotation.inverse();
             let w = if w_i > 0.0 {
-                let jacobian = point_jacobian(
-                    &((target_from_source * pair.source).coords - mapped_centroid),
-                );
+                let jacobian =
+                    point_jacobian(&((target_from_source * pair.source).coords - mapped_centroid));
                 let cofactor: Matrix3 =
                     Matrix3::identity() / w_i - jacobian * inverse * jacobian.transpose();
                 standardised(&cofactor, &residual_vector, sigma)

@@ -90,7 +90,10 @@ impl MonteCarlo {
         let square_roots: Vec<(Matrix3, Matrix3)> = (0..pairs.len())
             .map(|i| {
                 let covariance = noise.point_covariance(i, weight(i));
-                (square_root(&covariance.source), square_root(&covariance.target))
+                (
+                    square_root(&covariance.source),
+                    square_root(&covariance.target),
+                )
             })
             .collect();
         let ideal: Vec<PointPair> = pairs

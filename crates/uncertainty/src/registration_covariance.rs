@@ -56,9 +56,7 @@ pub(crate) fn hat(v: &Vector3) -> Matrix3 {
 /// `J(y) = [ −[y]×  I ]`: how a left perturbation `[ω; ν]` moves the point `y`.
 pub(crate) fn point_jacobian(y: &Vector3) -> Matrix3x6<f64> {
     let mut jacobian = Matrix3x6::zeros();
-    jacobian
-        .fixed_view_mut::<3, 3>(0, 0)
-        .copy_from(&(-hat(y)));
+    jacobian.fixed_view_mut::<3, 3>(0, 0).copy_from(&(-hat(y)));
     jacobian
         .fixed_view_mut::<3, 3>(0, 3)
         .copy_from(&Matrix3::identity());
@@ -176,7 +174,10 @@ impl RegistrationCovariance {
     /// The RMS error of the mapped point `T̂ p` (`√trace Σ_TRE`): the fast path of
     /// error maps, with no allocation and no eigen-decomposition.
     pub fn target_rms(&self, point_in_source: &Point3) -> f64 {
-        self.target_covariance(point_in_source).trace().max(0.0).sqrt()
+        self.target_covariance(point_in_source)
+            .trace()
+            .max(0.0)
+            .sqrt()
     }
 
     /// RMS, covariance and 95 % radius of the error at `point_in_source`.
@@ -216,7 +217,9 @@ impl RegistrationCovariance {
 
 /// `H⁻¹` by Cholesky, refusing a singular or badly conditioned `H` (collinear
 /// points leave the rotation about their line free).
-pub(crate) fn invert_information(information: &Matrix6<f64>) -> Result<Matrix6<f64>, UncertaintyError> {
+pub(crate) fn invert_information(
+    information: &Matrix6<f64>,
+) -> Result<Matrix6<f64>, UncertaintyError> {
     let symmetric = (information + information.transpose()) * 0.5;
     let eigenvalues = symmetric.symmetric_eigenvalues();
     // The rotation block scales with length², the translation block not: compare

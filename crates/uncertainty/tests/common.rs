@@ -28,7 +28,10 @@ pub fn layout(rng: &mut ChaCha8Rng, n: usize, center: [f64; 3], half: [f64; 3]) 
 
 /// A work-cell-like transform: a turn about an oblique axis and a shift.
 pub fn cell_transform() -> Isometry3 {
-    Isometry3::new(Vector3::new(2426.6, 209.9, -598.0), Vector3::new(0.1, -0.2, 0.56))
+    Isometry3::new(
+        Vector3::new(2426.6, 209.9, -598.0),
+        Vector3::new(0.1, -0.2, 0.56),
+    )
 }
 
 /// Exact pairs `(p, T p)`.

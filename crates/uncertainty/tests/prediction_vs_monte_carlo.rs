@@ -41,7 +41,15 @@ fn check(n: usize, seed: u64, anisotropic: bool) {
     let targets = targets();
     let sampled = MonteCarlo::new(TRIALS)
         .with_seed(seed)
-        .run(&Kabsch::new(), &pairs, None, &transform, &noise, &targets, None)
+        .run(
+            &Kabsch::new(),
+            &pairs,
+            None,
+            &transform,
+            &noise,
+            &targets,
+            None,
+        )
         .unwrap();
     assert_eq!(sampled.failed_trials, 0);
     for (target, measured) in targets.iter().zip(&sampled.targets) {
