@@ -62,6 +62,7 @@ pub use framereg_core as core;
 pub use framereg_estimators as estimators;
 pub use framereg_fusion as fuse;
 pub use framereg_sim as sim;
+pub use framereg_uncertainty as uncertainty;
 
 pub mod demo;
 

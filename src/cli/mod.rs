@@ -6,12 +6,15 @@ pub mod associate;
 pub mod average;
 pub mod convert;
 pub mod cop;
+pub mod covariance_columns;
+pub mod covariance_of_fit;
 pub mod csv_input;
 pub mod demo;
 pub mod error;
 pub mod json_input;
 pub mod ks;
 pub mod local;
+pub mod loo;
 pub mod methods;
 pub mod output;
 pub mod pairs;
@@ -19,6 +22,8 @@ pub mod register;
 pub mod registration_file;
 pub mod report;
 pub mod simulate;
+pub mod targets;
+pub mod uncertainty;
 pub mod userframe;
 
 use std::process::ExitCode;
@@ -114,6 +119,12 @@ pub enum Command {
     /// Write a simulated work-cell scenario (framereg-sim) as CSV and JSON files.
     #[command(long_about = simulate::LONG_ABOUT)]
     Simulate(simulate::SimulateArgs),
+    /// Predict a registration's error at target points (TRE, 95 % radius, 6x6 covariance).
+    #[command(long_about = uncertainty::LONG_ABOUT)]
+    Uncertainty(uncertainty::UncertaintyArgs),
+    /// Leave each pair out; flag blunders by Baarda's w-test.
+    #[command(long_about = loo::LONG_ABOUT)]
+    Loo(loo::LooArgs),
 }
 
 /// Runs the subcommand.
@@ -134,6 +145,8 @@ pub fn run(cli: &Cli) -> Result<(), CliError> {
         Command::Average(args) => average::run(args),
         Command::Local(args) => local::run(args),
         Command::Simulate(args) => simulate::run(args),
+        Command::Uncertainty(args) => uncertainty::run(args),
+        Command::Loo(args) => loo::run(args),
     }
 }
 
@@ -177,6 +190,8 @@ fn name(command: &Command) -> &'static str {
         Command::Average(_) => "average",
         Command::Local(_) => "local",
         Command::Simulate(_) => "simulate",
+        Command::Uncertainty(_) => "uncertainty",
+        Command::Loo(_) => "loo",
     }
 }
 

@@ -11,6 +11,7 @@ use framereg::core::{
 use framereg::estimate::{Problem, registry};
 
 use super::args::parse_param;
+use super::covariance_of_fit::with_fit_covariance;
 use super::csv_input::{PAIR_COLUMNS, PairsFile, read_pairs};
 use super::error::{CliError, Location};
 use super::output::{check_files, print, warn, warnings_section, write_atomically};
@@ -66,7 +67,11 @@ schema, version, method, unit (null: undeclared), target_from_source {rotation \
 unless the method classifies or some weights are 0; rms and max_residual are \
 over the inliers then), weights (a robust method's final per-pair \
 weights; null otherwise), diagnostics (warnings as strings, geometry, \
-consistency, reflection, triangle, ...).
+consistency, reflection, triangle, ...), and covariance (6x6, [omega, nu], left \
+perturbation in the target frame, as `average --method covariance` reads it: \
+the first-order covariance of the fit under the noise its residuals show, \
+written only for a rigid fit of more than 3 pairs whose residuals are not all \
+zero).
 
 Run `framereg methods` for the estimators and their parameters.";
 
@@ -132,10 +137,13 @@ pub fn run(args: &RegisterArgs) -> Result<(), CliError> {
             warnings.push(message);
         }
     }
-    let json = render(&registration_file(
+    let file = registration_file(&registration, diagnostics_json(&registration, &warnings)?)?;
+    let json = render(&with_fit_covariance(
+        file,
         &registration,
-        diagnostics_json(&registration, &warnings)?,
-    )?)?;
+        &input.pairs,
+        input.weights.as_deref(),
+    ))?;
     warn(&warnings);
     if let Some(path) = &args.output {
         write_atomically(path, json.as_bytes())?;

@@ -1,0 +1,354 @@
+//! `framereg uncertainty`: the predicted error of a registration at target
+//! points, its 6×6 covariance, and optionally a Monte Carlo check.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::time::Duration;
+
+use clap::Args;
+use serde::Serialize;
+
+use framereg::core::{Point3, Vector3};
+use framereg::estimate::registry;
+use framereg::uncertainty::{
+    FleSource, MonteCarlo, NoiseModel, RegistrationCovariance, SampledError, TargetError,
+    UncertaintyError,
+};
+
+use super::covariance_columns::read_pairs_with_covariances;
+use super::csv_input::display_name;
+use super::error::{CliError, Location};
+use super::output::{check_files, print, to_json};
+use super::registration_file::load;
+use super::report::{Table, fixed};
+use super::targets::read_targets;
+
+/// Monte Carlo runs of at least this many trials show a progress bar (on a
+/// terminal).
+const PROGRESS_TRIALS: usize = 20_000;
+
+pub const LONG_ABOUT: &str = "\
+Predict how wrong a registration is at the points where the robot will work.
+
+The fiducial localisation error (FLE, the RMS 3-D error of one measured pair) is \
+given with --fle, or read from per-point covariance columns of PAIRS.csv \
+(src_cxx,src_cxy,src_cxz,src_cyy,src_cyz,src_czz in the source frame and/or the \
+same with dst_ in the target frame, in the file's unit squared), or estimated from \
+the residuals (sigma^2 = sum |e_i|^2 / (3N - 6) per axis; --fle-from-residuals forces \
+this even when covariance columns are present). From it and the layout of the \
+pairs, the first-order covariance of the least-squares registration follows, and \
+at each target (TARGETS.csv: x,y,z and optionally name, in the source frame) the \
+RMS error (the TRE), its 3x3 covariance and the radius holding the error with 95 % \
+probability (the quantile of a weighted sum of chi-square variables, not a \
+Gaussian shortcut).
+
+The registration's residual does not predict its error: FRE and TRE are \
+uncorrelated. A robot's error is mostly systematic, not random: where you have \
+verification points, compare their measured error with this prediction.
+
+--monte-carlo N re-runs the registration's method N times on noise drawn from \
+the same model and reports the sampled RMS and 95 % radius beside the prediction.";
+
+const AFTER_HELP: &str = "\
+Examples:
+  framereg uncertainty --registration cell.json --pairs pairs.csv --targets work.csv
+  framereg uncertainty --registration cell.json --pairs pairs.csv --fle 0.5 --targets work.csv --monte-carlo 10000 --json
+
+JSON fields: fle {value, from (residuals, given or covariances)}, covariance (6x6 \
+of [omega (rad), nu], a left perturbation in the target frame, nu stated at \
+covariance_origin), covariance_origin (the centroid of the mapped pairs, target \
+frame), targets [{point (as given, source frame), rms, covariance (3x3, target \
+frame), radius_95, monte_carlo {trials, rms, radius_95} or null}].";
+
+/// Arguments of `framereg uncertainty`.
+#[derive(Debug, Args)]
+#[command(long_about = LONG_ABOUT, after_long_help = AFTER_HELP)]
+pub struct UncertaintyArgs {
+    /// The registration file (`register -o`).
+    #[arg(long, value_name = "REG.json")]
+    pub registration: PathBuf,
+
+    /// The pairs it was fitted on.
+    #[arg(long, value_name = "PAIRS.csv")]
+    pub pairs: PathBuf,
+
+    /// The FLE: RMS 3-D error of one pair (sqrt(3) sigma for sigma per axis).
+    #[arg(long, value_name = "FLE", conflicts_with = "fle_from_residuals")]
+    pub fle: Option<f64>,
+
+    /// Estimate the FLE from the residuals even when covariance columns exist.
+    #[arg(long)]
+    pub fle_from_residuals: bool,
+
+    /// Points where the error is predicted (x,y,z[,name], source frame).
+    #[arg(long, value_name = "TARGETS.csv")]
+    pub targets: PathBuf,
+
+    /// Also run this many Monte Carlo trials of the registration's method.
+    #[arg(long, value_name = "N")]
+    pub monte_carlo: Option<usize>,
+
+    /// Seed of the Monte Carlo trials.
+    #[arg(long, value_name = "N", default_value_t = framereg::core::DEFAULT_SEED)]
+    pub seed: u64,
+
+    /// Print one JSON object instead of the readable report.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Serialize)]
+struct FleJson {
+    value: f64,
+    from: FleSource,
+}
+
+#[derive(Debug, Serialize)]
+struct MonteCarloJson {
+    trials: usize,
+    rms: f64,
+    radius_95: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct TargetJson {
+    point: [f64; 3],
+    rms: f64,
+    covariance: [[f64; 3]; 3],
+    radius_95: f64,
+    monte_carlo: Option<MonteCarloJson>,
+}
+
+#[derive(Debug, Serialize)]
+struct UncertaintyJson {
+    fle: FleJson,
+    covariance: [[f64; 6]; 6],
+    covariance_origin: [f64; 3],
+    targets: Vec<TargetJson>,
+}
+
+/// Runs `framereg uncertainty`.
+///
+/// # Errors
+/// Bad input files (located), a scaled registration, no redundancy to estimate
+/// the FLE, a degenerate layout, a Monte Carlo whose trials all fail.
+pub fn run(args: &UncertaintyArgs) -> Result<(), CliError> {
+    check_files(
+        &[
+            ("REGISTRATION", &args.registration),
+            ("PAIRS", &args.pairs),
+            ("TARGETS", &args.targets),
+        ],
+        None,
+    )?;
+    let registration = load(&args.registration)?;
+    let registration_name = display_name(&args.registration);
+    if registration.scale != 1.0 {
+        return Err(CliError::input(
+            Location::file(&registration_name),
+            format!(
+                "the prediction models a rigid registration; this one has the scale {}",
+                registration.scale
+            ),
+        ));
+    }
+    let transform = registration.target_from_source;
+    let pairs = read_pairs_with_covariances(&args.pairs)?;
+    let input = &pairs.input;
+    let weights = input.weights.as_deref();
+    let noise = match (args.fle, &pairs.covariances, args.fle_from_residuals) {
+        (Some(fle), _, _) => NoiseModel::from_fle(fle)
+            .map_err(|e| CliError::usage(format!("--fle {fle}: {e}")))?,
+        (None, Some(covariances), false) => NoiseModel::per_point(covariances.clone()),
+        _ => NoiseModel::from_residuals(&input.pairs, weights, &transform)
+            .map_err(|e| CliError::input(Location::file(&input.file), e.to_string()))?,
+    };
+    let covariance = RegistrationCovariance::first_order(&input.pairs, weights, &transform, &noise)
+        .map_err(|e| CliError::input(Location::file(&input.file), e.to_string()))?;
+    let targets = read_targets(&args.targets)?;
+    let predicted = covariance
+        .target_errors(&targets.points)
+        .map_err(|e| CliError::Failed(e.to_string()))?;
+    let sampled = match args.monte_carlo {
+        Some(trials) => Some(monte_carlo(
+            trials,
+            args.seed,
+            registration.file.method.as_deref(),
+            input,
+            &transform,
+            &noise,
+            &targets.points,
+        )?),
+        None => None,
+    };
+    let origin = mapped_centroid(&input.pairs, weights, &transform);
+    let about = covariance.about(&origin);
+    let mut rows = [[0.0; 6]; 6];
+    for (i, row) in rows.iter_mut().enumerate() {
+        for (j, value) in row.iter_mut().enumerate() {
+            *value = about[(i, j)];
+        }
+    }
+    let report = UncertaintyJson {
+        fle: FleJson {
+            value: noise.fle(),
+            from: noise.source(),
+        },
+        covariance: rows,
+        covariance_origin: origin.coords.into(),
+        targets: targets
+            .points
+            .iter()
+            .zip(&predicted)
+            .enumerate()
+            .map(|(k, (point, error))| TargetJson {
+                point: point.coords.into(),
+                rms: error.rms,
+                covariance: error.covariance.transpose().into(),
+                radius_95: error.radius_95,
+                monte_carlo: sampled.as_ref().map(|s| MonteCarloJson {
+                    trials: s[k].trials,
+                    rms: s[k].rms,
+                    radius_95: s[k].radius_95,
+                }),
+            })
+            .collect(),
+    };
+    if args.json {
+        print(&to_json(&report)?)
+    } else {
+        let unit = registration.file.unit.clone();
+        print(&readable(&report, &predicted, sampled.as_deref(), targets.names.as_deref(), unit))
+    }
+}
+
+/// The weighted centroid of the mapped source points (target frame).
+fn mapped_centroid(
+    pairs: &[framereg::core::PointPair],
+    weights: Option<&[f64]>,
+    transform: &framereg::core::Isometry3,
+) -> Point3 {
+    let (mut sum, mut total) = (Vector3::zeros(), 0.0);
+    for (i, pair) in pairs.iter().enumerate() {
+        let w = weights.map_or(1.0, |w| w[i]);
+        if w > 0.0 {
+            sum += (transform * pair.source).coords * w;
+            total += w;
+        }
+    }
+    Point3::from(sum / total.max(f64::MIN_POSITIVE))
+}
+
+/// The Monte Carlo of the registration's method (Kabsch when the file names
+/// none), with a progress bar on a terminal for long runs.
+fn monte_carlo(
+    trials: usize,
+    seed: u64,
+    method: Option<&str>,
+    input: &super::csv_input::PairsFile,
+    transform: &framereg::core::Isometry3,
+    noise: &NoiseModel,
+    targets: &[Point3],
+) -> Result<Vec<SampledError>, CliError> {
+    let method = method.unwrap_or("kabsch");
+    let estimator = registry::create(method, &[])
+        .map_err(|e| CliError::Failed(format!("cannot re-run {method:?} for the Monte Carlo: {e}")))?;
+    let done = AtomicUsize::new(0);
+    let finished = AtomicBool::new(false);
+    let show = trials >= PROGRESS_TRIALS && std::io::stderr().is_terminal();
+    let result = std::thread::scope(|scope| {
+        if show {
+            scope.spawn(|| {
+                while !finished.load(Ordering::Relaxed) {
+                    let count = done.load(Ordering::Relaxed);
+                    let filled = 40 * count / trials.max(1);
+                    eprint!(
+                        "\rMonte Carlo [{}{}] {count}/{trials}",
+                        "#".repeat(filled),
+                        " ".repeat(40 - filled)
+                    );
+                    std::thread::sleep(Duration::from_millis(200));
+                }
+                eprintln!();
+            });
+        }
+        let result = MonteCarlo::new(trials).with_seed(seed).run(
+            estimator.as_ref(),
+            &input.pairs,
+            input.weights.as_deref(),
+            transform,
+            noise,
+            targets,
+            Some(&done),
+        );
+        finished.store(true, Ordering::Relaxed);
+        result
+    });
+    match result {
+        Ok(sampled) => Ok(sampled.targets),
+        Err(UncertaintyError::NoTrials) => Err(CliError::usage("--monte-carlo needs at least 1 trial")),
+        Err(other) => Err(CliError::Failed(format!("Monte Carlo: {other}"))),
+    }
+}
+
+/// The readable report.
+fn readable(
+    report: &UncertaintyJson,
+    predicted: &[TargetError],
+    sampled: Option<&[SampledError]>,
+    names: Option<&[String]>,
+    unit: Option<String>,
+) -> String {
+    let unit = unit.unwrap_or_else(|| "(pair-file unit)".to_string());
+    let from = match report.fle.from {
+        FleSource::Residuals => "estimated from the residuals, sum |e|^2 / (3N - 6)",
+        FleSource::Given => "given",
+        FleSource::Covariances => "from the per-point covariances",
+    };
+    let mut out = format!("FLE (RMS 3-D error of one pair): {} {unit}, {from}\n", fixed(report.fle.value, 6));
+    let c = &report.covariance;
+    let origin = report.covariance_origin;
+    out.push_str(&format!(
+        "\nregistration covariance ([omega, nu], left perturbation in the target frame, about \
+         ({}, {}, {})):\n  sigma rotation (deg): {} {} {}\n  sigma translation ({unit}): {} {} {}\n",
+        fixed(origin[0], 3),
+        fixed(origin[1], 3),
+        fixed(origin[2], 3),
+        fixed(c[0][0].sqrt().to_degrees(), 6),
+        fixed(c[1][1].sqrt().to_degrees(), 6),
+        fixed(c[2][2].sqrt().to_degrees(), 6),
+        fixed(c[3][3].sqrt(), 6),
+        fixed(c[4][4].sqrt(), 6),
+        fixed(c[5][5].sqrt(), 6),
+    ));
+    let mut header = vec!["target", "x", "y", "z", "rms", "radius 95%"];
+    if sampled.is_some() {
+        header.extend(["MC rms", "MC radius 95%"]);
+    }
+    let mut table = Table::new(&header);
+    for (k, (target, error)) in report.targets.iter().zip(predicted).enumerate() {
+        let name = names.map_or_else(|| k.to_string(), |n| n[k].clone());
+        let mut row = vec![
+            name,
+            fixed(target.point[0], 3),
+            fixed(target.point[1], 3),
+            fixed(target.point[2], 3),
+            fixed(error.rms, 6),
+            fixed(error.radius_95, 6),
+        ];
+        if let Some(sampled) = sampled {
+            row.push(fixed(sampled[k].rms, 6));
+            row.push(fixed(sampled[k].radius_95, 6));
+        }
+        table.row(row);
+    }
+    out.push_str(&format!("\npredicted error at the targets ({unit}):\n"));
+    out.push_str(&table.render("  "));
+    out.push_str(
+        "\nThe residual of one registration does not predict its error (FRE and TRE are \
+         uncorrelated): this prediction comes from the FLE and the layout. A robot's error is \
+         mostly systematic; compare verification points' measured error with it.\n",
+    );
+    out
+}
