@@ -10,7 +10,9 @@ use std::path::Path;
 use framereg::core::{Frame, Matrix3};
 use framereg::uncertainty::{PointCovariance, UncertaintyError};
 
-use super::csv_input::{PairsFile, Row, Table, display_name, pairs_from_table, parse_table, read_text};
+use super::csv_input::{
+    PairsFile, Row, Table, display_name, pairs_from_table, parse_table, read_text,
+};
 use super::error::{CliError, Location};
 
 /// The six upper-triangle entries of a covariance, in the column order above.

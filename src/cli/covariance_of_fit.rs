@@ -5,11 +5,16 @@
 use framereg::core::{Registration, RegistrationFile};
 use framereg::uncertainty::{NoiseModel, RegistrationCovariance};
 
+/// Residuals below this fraction of the coordinates' size are rounding errors.
+const ROUNDING_LEVEL: f64 = 1e-12;
+
 /// The covariance of a rigid fit with redundancy (more than 3 fitted pairs), as
 /// six rows of six, about the target frame's origin (framereg-fusion's
 /// convention). Pairs of zero weight and the outliers of a robust method are left
-/// out. `None` without redundancy, for a scaled fit, or when the covariance is
-/// not positive definite (residuals exactly zero: no evidence of the noise).
+/// out. `None` without redundancy, for a scaled fit, for residuals at rounding
+/// level (σ̂ below 10⁻¹² of the points' extent: exact data, no evidence of the
+/// noise, and a covariance of rounding errors would claim a certainty nobody
+/// has), or when the covariance is not positive definite.
 pub fn fit_covariance(
     registration: &Registration,
     pairs: &[framereg::core::PointPair],
@@ -30,6 +35,13 @@ pub fn fit_covariance(
     }
     let transform = &registration.target_from_source;
     let noise = NoiseModel::from_residuals(pairs, Some(&fitted), transform).ok()?;
+    let extent = pairs
+        .iter()
+        .map(|pair| pair.source.coords.amax().max(pair.target.coords.amax()))
+        .fold(0.0, f64::max);
+    if noise.sigma_per_axis()? <= ROUNDING_LEVEL * extent {
+        return None;
+    }
     let covariance = RegistrationCovariance::first_order(pairs, Some(&fitted), transform, &noise)
         .ok()?
         .covariance()

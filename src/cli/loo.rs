@@ -105,7 +105,8 @@ pub fn run(args: &LooArgs) -> Result<(), CliError> {
     if let Some(weights) = weights {
         problem = problem.with_weights(weights);
     }
-    let located = |e: &dyn std::fmt::Display| CliError::input(Location::file(&input.file), e.to_string());
+    let located =
+        |e: &dyn std::fmt::Display| CliError::input(Location::file(&input.file), e.to_string());
     let fit = estimator.fit(&problem).map_err(|e| located(&e))?;
     let report = leave_one_out(
         estimator.as_ref(),

@@ -70,8 +70,8 @@ weights; null otherwise), diagnostics (warnings as strings, geometry, \
 consistency, reflection, triangle, ...), and covariance (6x6, [omega, nu], left \
 perturbation in the target frame, as `average --method covariance` reads it: \
 the first-order covariance of the fit under the noise its residuals show, \
-written only for a rigid fit of more than 3 pairs whose residuals are not all \
-zero).
+written only for a rigid fit of more than 3 pairs whose residuals are above \
+rounding level).
 
 Run `framereg methods` for the estimators and their parameters.";
 

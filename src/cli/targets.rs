@@ -40,9 +40,12 @@ pub fn read_targets(path: &Path) -> Result<Targets, CliError> {
         })?;
     }
     let name_column = table.column_index("name");
-    if let Some((i, column)) = table.columns.iter().enumerate().find(|(i, _)| {
-        !axes.contains(i) && Some(*i) != name_column
-    }) {
+    if let Some((i, column)) = table
+        .columns
+        .iter()
+        .enumerate()
+        .find(|(i, _)| !axes.contains(i) && Some(*i) != name_column)
+    {
         return Err(CliError::input(
             header,
             format!(

@@ -158,8 +158,9 @@ pub fn run(args: &UncertaintyArgs) -> Result<(), CliError> {
     let input = &pairs.input;
     let weights = input.weights.as_deref();
     let noise = match (args.fle, &pairs.covariances, args.fle_from_residuals) {
-        (Some(fle), _, _) => NoiseModel::from_fle(fle)
-            .map_err(|e| CliError::usage(format!("--fle {fle}: {e}")))?,
+        (Some(fle), _, _) => {
+            NoiseModel::from_fle(fle).map_err(|e| CliError::usage(format!("--fle {fle}: {e}")))?
+        }
         (None, Some(covariances), false) => NoiseModel::per_point(covariances.clone()),
         _ => NoiseModel::from_residuals(&input.pairs, weights, &transform)
             .map_err(|e| CliError::input(Location::file(&input.file), e.to_string()))?,
@@ -219,7 +220,13 @@ pub fn run(args: &UncertaintyArgs) -> Result<(), CliError> {
         print(&to_json(&report)?)
     } else {
         let unit = registration.file.unit.clone();
-        print(&readable(&report, &predicted, sampled.as_deref(), targets.names.as_deref(), unit))
+        print(&readable(
+            &report,
+            &predicted,
+            sampled.as_deref(),
+            targets.names.as_deref(),
+            unit,
+        ))
     }
 }
 
@@ -252,8 +259,9 @@ fn monte_carlo(
     targets: &[Point3],
 ) -> Result<Vec<SampledError>, CliError> {
     let method = method.unwrap_or("kabsch");
-    let estimator = registry::create(method, &[])
-        .map_err(|e| CliError::Failed(format!("cannot re-run {method:?} for the Monte Carlo: {e}")))?;
+    let estimator = registry::create(method, &[]).map_err(|e| {
+        CliError::Failed(format!("cannot re-run {method:?} for the Monte Carlo: {e}"))
+    })?;
     let done = AtomicUsize::new(0);
     let finished = AtomicBool::new(false);
     let show = trials >= PROGRESS_TRIALS && std::io::stderr().is_terminal();
@@ -287,7 +295,9 @@ fn monte_carlo(
     });
     match result {
         Ok(sampled) => Ok(sampled.targets),
-        Err(UncertaintyError::NoTrials) => Err(CliError::usage("--monte-carlo needs at least 1 trial")),
+        Err(UncertaintyError::NoTrials) => {
+            Err(CliError::usage("--monte-carlo needs at least 1 trial"))
+        }
         Err(other) => Err(CliError::Failed(format!("Monte Carlo: {other}"))),
     }
 }
@@ -306,7 +316,10 @@ fn readable(
         FleSource::Given => "given",
         FleSource::Covariances => "from the per-point covariances",
     };
-    let mut out = format!("FLE (RMS 3-D error of one pair): {} {unit}, {from}\n", fixed(report.fle.value, 6));
+    let mut out = format!(
+        "FLE (RMS 3-D error of one pair): {} {unit}, {from}\n",
+        fixed(report.fle.value, 6)
+    );
     let c = &report.covariance;
     let origin = report.covariance_origin;
     out.push_str(&format!(
