@@ -45,6 +45,10 @@
 //!   rayon-parallel, the same bits for a seed on any number of threads.
 //! - [`leave_one_out`]: refit without each pair, and Baarda's w-test naming a
 //!   blunder.
+//! - [`ErrorMap`]: the predicted error over a [`Grid`] of the work volume, as CSV.
+//! - [`choose_layout`]: where to put the points (exhaustive or greedy plus
+//!   exchange), against the paper's triangles ([`paper_triangle`]), on the
+//!   closed-form isotropic TRE of [`IsotropicLayout`].
 //!
 //! ```
 //! use framereg_core::{Isometry3, Point3, PointPair};
@@ -63,9 +67,12 @@
 
 mod chi_square_mixture;
 mod error;
+mod error_map;
+mod isotropic_layout;
 mod leave_one_out;
 mod monte_carlo;
 mod noise;
+mod placement;
 mod registration_covariance;
 mod sampling;
 mod target_error;
@@ -73,9 +80,15 @@ mod trial_rng;
 
 pub use chi_square_mixture::{radius_of, weighted_chi_square_cdf, weighted_chi_square_quantile};
 pub use error::UncertaintyError;
+pub use error_map::{ErrorMap, Grid};
+pub use isotropic_layout::{IsotropicLayout, RegionMoments};
 pub use leave_one_out::{DEFAULT_ALPHA, LeaveOneOut, LeftOut, leave_one_out};
 pub use monte_carlo::{MonteCarlo, bootstrap};
 pub use noise::{FleSource, NoiseModel, PointCovariance};
+pub use placement::{
+    EXHAUSTIVE_BUDGET, Objective, Placement, RegionError, Search, choose_layout,
+    choose_layout_within, paper_triangle, region_error,
+};
 pub use registration_covariance::RegistrationCovariance;
 pub use sampling::{Sampled, SampledError};
 pub use target_error::{RADIUS_PROBABILITY, TargetError, fitzpatrick_tre};
