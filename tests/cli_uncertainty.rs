@@ -345,3 +345,76 @@ fn loo_flags_a_blunder_by_name_and_line() {
     let out = framereg(&["loo", p(&clean), "--alpha", "2"]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn advise_chooses_a_layout_that_beats_the_paper_s_triangles_and_writes_its_map() {
+    let scratch = Scratch::new("cli-uncertainty", "advise");
+    let mut candidates = String::from("x,y,z,name\n");
+    for i in 0..6 {
+        for j in 0..6 {
+            candidates.push_str(&format!("{},{},0,seat-{i}-{j}\n", 150 * i, -375 + 150 * j));
+        }
+    }
+    let mut region = String::from("x,y,z\n");
+    for i in 0..4 {
+        for j in 0..4 {
+            region.push_str(&format!(
+                "{},{},{}\n",
+                300 + 150 * i,
+                -225 + 150 * j,
+                100 + 100 * (i % 2)
+            ));
+        }
+    }
+    let candidates = scratch.write("candidates.csv", &candidates);
+    let region = scratch.write("region.csv", &region);
+    let (csv, svg) = (scratch.path("map.csv"), scratch.path("map.svg"));
+    let out = framereg(&[
+        "advise",
+        "--candidates",
+        p(&candidates),
+        "--region",
+        p(&region),
+        "--k",
+        "3",
+        "--fle",
+        "0.5",
+        "--map-csv",
+        p(&csv),
+        "--map-svg",
+        p(&svg),
+        "--json",
+    ]);
+    let value = json(&out);
+    assert_eq!(value["search"], "exhaustive");
+    assert_eq!(value["layouts_scored"], 7140);
+    let chosen = value["chosen"].as_array().unwrap();
+    assert_eq!(chosen.len(), 3);
+    assert!(chosen[0]["name"].as_str().unwrap().starts_with("seat-"));
+    let worst = value["chosen_error"]["worst"].as_f64().unwrap();
+    let naive = value["naive"].as_array().unwrap();
+    assert_eq!(naive.len(), 2);
+    let (short, long) = (
+        naive[0]["worst"].as_f64().unwrap(),
+        naive[1]["worst"].as_f64().unwrap(),
+    );
+    assert!(worst < long && long < short, "{worst} {long} {short}");
+    let map = std::fs::read_to_string(&csv).unwrap();
+    assert!(map.starts_with("x,y,z,rms\n"));
+    assert_eq!(map.lines().count(), 1 + 40 * 40 * 5);
+    let picture = std::fs::read_to_string(&svg).unwrap();
+    assert!(picture.starts_with("<svg") && picture.contains("predicted RMS error"));
+    // A bad k is a usage error.
+    let out = framereg(&[
+        "advise",
+        "--candidates",
+        p(&candidates),
+        "--region",
+        p(&region),
+        "--k",
+        "2",
+        "--fle",
+        "0.5",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+}

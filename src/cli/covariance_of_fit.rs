@@ -46,7 +46,8 @@ pub fn fit_covariance(
         .ok()?
         .covariance()
         .to_owned();
-    if !(covariance.symmetric_eigenvalues().min() > 0.0) {
+    let smallest = covariance.symmetric_eigenvalues().min();
+    if smallest.is_nan() || smallest <= 0.0 {
         return None;
     }
     let mut rows = [[0.0; 6]; 6];

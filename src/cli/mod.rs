@@ -1,6 +1,7 @@
 //! The `framereg` command line: argument parsing (clap derive), dispatch to one
 //! module per subcommand, and error reporting with exit statuses.
 
+pub mod advise;
 pub mod args;
 pub mod associate;
 pub mod average;
@@ -125,6 +126,9 @@ pub enum Command {
     /// Leave each pair out; flag blunders by Baarda's w-test.
     #[command(long_about = loo::LONG_ABOUT)]
     Loo(loo::LooArgs),
+    /// Choose where to put the registration points; the predicted error map.
+    #[command(long_about = advise::LONG_ABOUT)]
+    Advise(advise::AdviseArgs),
 }
 
 /// Runs the subcommand.
@@ -147,6 +151,7 @@ pub fn run(cli: &Cli) -> Result<(), CliError> {
         Command::Simulate(args) => simulate::run(args),
         Command::Uncertainty(args) => uncertainty::run(args),
         Command::Loo(args) => loo::run(args),
+        Command::Advise(args) => advise::run(args),
     }
 }
 
@@ -192,6 +197,7 @@ fn name(command: &Command) -> &'static str {
         Command::Simulate(_) => "simulate",
         Command::Uncertainty(_) => "uncertainty",
         Command::Loo(_) => "loo",
+        Command::Advise(_) => "advise",
     }
 }
 

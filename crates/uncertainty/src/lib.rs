@@ -45,7 +45,8 @@
 //!   rayon-parallel, the same bits for a seed on any number of threads.
 //! - [`leave_one_out`]: refit without each pair, and Baarda's w-test naming a
 //!   blunder.
-//! - [`ErrorMap`]: the predicted error over a [`Grid`] of the work volume, as CSV.
+//! - [`ErrorMap`]: the predicted error over a [`Grid`] of the work volume, as CSV
+//!   and as an SVG heat map of a slice ([`heat_map_svg`]).
 //! - [`choose_layout`]: where to put the points (exhaustive or greedy plus
 //!   exchange), against the paper's triangles ([`paper_triangle`]), on the
 //!   closed-form isotropic TRE of [`IsotropicLayout`].
@@ -68,6 +69,7 @@
 mod chi_square_mixture;
 mod error;
 mod error_map;
+mod heat_map;
 mod isotropic_layout;
 mod leave_one_out;
 mod monte_carlo;
@@ -81,6 +83,7 @@ mod trial_rng;
 pub use chi_square_mixture::{radius_of, weighted_chi_square_cdf, weighted_chi_square_quantile};
 pub use error::UncertaintyError;
 pub use error_map::{ErrorMap, Grid};
+pub use heat_map::heat_map_svg;
 pub use isotropic_layout::{IsotropicLayout, RegionMoments};
 pub use leave_one_out::{DEFAULT_ALPHA, LeaveOneOut, LeftOut, leave_one_out};
 pub use monte_carlo::{MonteCarlo, bootstrap};
