@@ -111,9 +111,10 @@ impl ErrorMap {
     /// # Ok::<(), framereg_uncertainty::UncertaintyError>(())
     /// ```
     pub fn predict(covariance: &RegistrationCovariance, grid: &Grid) -> Self {
+        let field = covariance.rms_field();
         let rms = (0..grid.len())
             .into_par_iter()
-            .map(|n| covariance.target_rms(&grid.point_at(n)))
+            .map(|n| field.rms(&grid.point_at(n)))
             .collect();
         Self { grid: *grid, rms }
     }

@@ -92,7 +92,7 @@ pub use placement::{
     EXHAUSTIVE_BUDGET, Objective, Placement, RegionError, Search, choose_layout,
     choose_layout_within, paper_triangle, region_error,
 };
-pub use registration_covariance::RegistrationCovariance;
+pub use registration_covariance::{RegistrationCovariance, RmsField};
 pub use sampling::{Sampled, SampledError};
 pub use target_error::{RADIUS_PROBABILITY, TargetError, fitzpatrick_tre};
 

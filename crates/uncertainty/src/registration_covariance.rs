@@ -46,6 +46,50 @@ pub struct RegistrationCovariance {
     target_from_source: Isometry3,
     /// `Σ_ξ` about the target frame's origin.
     covariance: Matrix6<f64>,
+    /// The weighted centroid of the mapped points (target frame).
+    centroid: Vector3,
+}
+
+/// The squared RMS error as a quadratic in the source point, for maps of millions
+/// of points: with `r = p − p₀` (`p₀` the source point mapped to the centroid),
+/// `TRE²(p) = rᵀ Q r + 2 gᵀ r + c`.
+///
+/// Derivation: with `Σ_ξ` about the centroid split as `[[A, B], [Bᵀ, C]]`
+/// (`A = E[ω ωᵀ]`, `B = E[ω νᵀ]`, `C = E[ν νᵀ]`) and `d = ŷ − c = R r`,
+/// `E‖ω × d + ν‖² = dᵀ (tr A · I − A) d + 2 d · E[ν × ω] + tr C`, and
+/// `E[ν × ω] = (B₃₂ − B₂₃, B₁₃ − B₃₁, B₂₁ − B₁₂)`; then `Q = Rᵀ (tr A · I − A) R`,
+/// `g = Rᵀ E[ν × ω]`, `c = tr C`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RmsField {
+    center: Vector3,
+    quadratic: Matrix3,
+    linear: Vector3,
+    constant: f64,
+}
+
+impl RmsField {
+    /// `TRE²` at the source point `p`.
+    #[inline]
+    pub fn mean_square(&self, p: &Point3) -> f64 {
+        let (x, y, z) = (
+            p.x - self.center.x,
+            p.y - self.center.y,
+            p.z - self.center.z,
+        );
+        let q = &self.quadratic;
+        let quadratic = q[(0, 0)] * x * x
+            + q[(1, 1)] * y * y
+            + q[(2, 2)] * z * z
+            + 2.0 * (q[(0, 1)] * x * y + q[(0, 2)] * x * z + q[(1, 2)] * y * z);
+        let linear = self.linear.x * x + self.linear.y * y + self.linear.z * z;
+        (quadratic + 2.0 * linear + self.constant).max(0.0)
+    }
+
+    /// The RMS error at the source point `p`.
+    #[inline]
+    pub fn rms(&self, p: &Point3) -> f64 {
+        self.mean_square(p).sqrt()
+    }
 }
 
 /// `[v]×`, the cross-product matrix: `[v]× w = v × w`.
@@ -140,6 +184,7 @@ impl RegistrationCovariance {
         Ok(Self {
             target_from_source: *target_from_source,
             covariance: to_origin * about_centroid * to_origin.transpose(),
+            centroid,
         })
     }
 
@@ -160,6 +205,53 @@ impl RegistrationCovariance {
         let shift = shift_origin(&Vector3::zeros(), &origin.coords);
         let moved = shift * self.covariance * shift.transpose();
         (moved + moved.transpose()) * 0.5
+    }
+
+    /// The weighted centroid of the mapped points (target frame): where rotation
+    /// and translation errors of the fit are uncorrelated.
+    pub fn centroid(&self) -> Point3 {
+        Point3::from(self.centroid)
+    }
+
+    /// The RMS error as a quadratic form in the source point (see [`RmsField`]):
+    /// the same numbers as [`target_rms`](Self::target_rms) at a fraction of the
+    /// cost.
+    ///
+    /// ```
+    /// use framereg_core::{Isometry3, Point3, PointPair, Vector3};
+    /// use framereg_uncertainty::{NoiseModel, RegistrationCovariance};
+    /// let pairs: Vec<PointPair> = [[0.0, 0.0, 0.0], [300.0, 0.0, 0.0], [0.0, 300.0, 0.0], [100.0, 50.0, 80.0]]
+    ///     .map(|p| PointPair::from_arrays(p, p)).to_vec();
+    /// let map = Isometry3::new(Vector3::new(2000.0, 100.0, -500.0), Vector3::new(0.1, 0.2, 0.5));
+    /// let pairs: Vec<PointPair> = pairs.iter().map(|p| PointPair::new(p.source, map * p.source)).collect();
+    /// let covariance = RegistrationCovariance::first_order(&pairs, None, &map, &NoiseModel::from_fle(0.5)?)?;
+    /// let field = covariance.rms_field();
+    /// let y = Point3::new(900.0, -400.0, 300.0);
+    /// assert!((field.rms(&y) / covariance.target_rms(&y) - 1.0).abs() < 1e-12);
+    /// # Ok::<(), framereg_uncertainty::UncertaintyError>(())
+    /// ```
+    pub fn rms_field(&self) -> RmsField {
+        let about = self.about(&Point3::from(self.centroid));
+        let a = about.fixed_view::<3, 3>(0, 0).into_owned();
+        let b = about.fixed_view::<3, 3>(0, 3).into_owned();
+        let c = about.fixed_view::<3, 3>(3, 3).into_owned();
+        let cross = Vector3::new(
+            b[(2, 1)] - b[(1, 2)],
+            b[(0, 2)] - b[(2, 0)],
+            b[(1, 0)] - b[(0, 1)],
+        );
+        let rotation = *self
+            .target_from_source
+            .rotation
+            .to_rotation_matrix()
+            .matrix();
+        let quadratic = rotation.transpose() * (Matrix3::identity() * a.trace() - a) * rotation;
+        RmsField {
+            center: (self.target_from_source.inverse() * Point3::from(self.centroid)).coords,
+            quadratic: (quadratic + quadratic.transpose()) * 0.5,
+            linear: rotation.transpose() * cross,
+            constant: c.trace(),
+        }
     }
 
     /// The covariance of the error of the mapped point `T̂ p`, for `p` a point of

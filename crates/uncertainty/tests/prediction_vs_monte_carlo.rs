@@ -102,3 +102,21 @@ fn isotropic_first_order_tre_is_the_fitzpatrick_formula() {
         }
     }
 }
+
+#[test]
+fn the_rms_field_of_error_maps_is_the_per_point_prediction() {
+    let mut rng = rng(41);
+    let points = layout(&mut rng, 8, [0.0, 0.0, 0.0], [300.0, 250.0, 120.0]);
+    let transform = cell_transform();
+    let pairs = exact_pairs(&points, &transform);
+    let noise = NoiseModel::per_point(anisotropic_covariances(&mut rng, 8));
+    let predicted = RegistrationCovariance::first_order(&pairs, None, &transform, &noise).unwrap();
+    let field = predicted.rms_field();
+    for target in layout(&mut rng, 50, [0.0, 0.0, 0.0], [2000.0, 2000.0, 1000.0]) {
+        let (fast, full) = (field.rms(&target), predicted.target_rms(&target));
+        assert!(
+            (fast / full - 1.0).abs() < 1e-10,
+            "{target:?}: {fast} vs {full}"
+        );
+    }
+}
