@@ -347,6 +347,43 @@ fn loo_flags_a_blunder_by_name_and_line() {
 }
 
 #[test]
+fn loo_on_a_small_set_says_it_cannot_flag_without_an_a_priori_sigma() {
+    let scratch = Scratch::new("cli-uncertainty", "loo-small");
+    // Six pairs, a blunder of 0.5 on pair 2 (line 4), noise of 0.02.
+    let mut lines: Vec<String> = pairs_csv(6, 5.0, [1.0, 2.0, 3.0], 0.02, &no_extra, "")
+        .lines()
+        .map(str::to_string)
+        .collect();
+    let mut fields: Vec<String> = lines[3].split(',').map(str::to_string).collect();
+    fields[4] = (fields[4].parse::<f64>().unwrap() + 0.5).to_string();
+    lines[3] = fields.join(",");
+    let pairs = scratch.write("small.csv", &(lines.join("\n") + "\n"));
+    let out = framereg(&["loo", p(&pairs), "--json"]);
+    let value = json(&out);
+    assert!(
+        value["pairs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|r| r["flagged"] == false)
+    );
+    assert_mentions(&stderr(&out), &["cannot flag", "--sigma"]);
+    // With the a-priori sigma (the noise's per-axis size) the blunder is named.
+    let out = framereg(&["loo", p(&pairs), "--sigma", "0.012", "--json"]);
+    let value = json(&out);
+    assert_eq!(value["sigma"], 0.012);
+    let flagged: Vec<u64> = value["pairs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|r| r["flagged"] == true)
+        .map(|r| r["index"].as_u64().unwrap())
+        .collect();
+    assert_eq!(flagged, [2]);
+    assert!(!stderr(&out).contains("cannot flag"));
+}
+
+#[test]
 fn advise_chooses_a_layout_that_beats_the_paper_s_triangles_and_writes_its_map() {
     let scratch = Scratch::new("cli-uncertainty", "advise");
     let mut candidates = String::from("x,y,z,name\n");

@@ -21,14 +21,17 @@ For every pair: its residual in the full fit, how far it lands from the refit \
 without it (loo_distance), how much leaving it out moves the registration (the \
 translation at the centroid of the source points, and the rotation in degrees), \
 and its standardised residual w = e / (sigma sqrt(q_ii)), q_ii the redundancy of \
-its residual and sigma the per-axis sigma of the residuals, sum |e|^2 / (3N - 6): \
+its residual and sigma the per-axis sigma of the residuals, sum |e|^2 / (3N - 6) \
+(or the a-priori --sigma): \
 Baarda's data-snooping w-test, for a 3-D point (w^2 is chi-square with 3 degrees \
 of freedom). A pair is flagged when w exceeds the critical value of --alpha \
 (0.001: 4.03). Pairs are named by index, line and, when PAIRS.csv has a name \
 column, name.
 
 The test assumes a least-squares fit (the default kabsch); flag a blunder, check \
-the pair, and refit without it.";
+the pair, and refit without it. With sigma estimated from the same residuals, w \
+cannot exceed sqrt(3N - 6): below 8 pairs (at alpha 0.001) no pair can be \
+flagged without --sigma, and the command says so.";
 
 const AFTER_HELP: &str = "\
 Examples:
@@ -54,6 +57,11 @@ pub struct LooArgs {
     /// Significance of the w-test.
     #[arg(long, value_name = "ALPHA", default_value_t = DEFAULT_ALPHA)]
     pub alpha: f64,
+
+    /// The a-priori per-axis sigma of one pair (Baarda's test); without it sigma
+    /// is estimated from the residuals.
+    #[arg(long, value_name = "SIGMA")]
+    pub sigma: Option<f64>,
 
     /// Print one JSON object instead of the readable report.
     #[arg(long)]
@@ -91,6 +99,13 @@ pub fn run(args: &LooArgs) -> Result<(), CliError> {
             args.alpha
         )));
     }
+    if let Some(sigma) = args.sigma
+        && !(sigma.is_finite() && sigma > 0.0)
+    {
+        return Err(CliError::usage(format!(
+            "--sigma {sigma} must be a positive number"
+        )));
+    }
     check_files(&[("PAIRS", &args.pairs)], None)?;
     let file = read_pairs_with_covariances(&args.pairs)?;
     let input = &file.input;
@@ -113,7 +128,7 @@ pub fn run(args: &LooArgs) -> Result<(), CliError> {
         &input.pairs,
         weights,
         &fit.target_from_source,
-        None,
+        args.sigma,
         args.alpha,
     )
     .map_err(|e| match e {
@@ -142,33 +157,47 @@ pub fn run(args: &LooArgs) -> Result<(), CliError> {
             })
             .collect(),
     };
-    let warnings: Vec<String> = report
-        .pairs
-        .iter()
-        .filter(|p| p.flagged)
-        .map(|p| {
-            format!(
-                "{} fails the w-test (w = {} > {} at alpha = {}): a likely blunder; it lands {} \
+    let mut warnings: Vec<String> = Vec::new();
+    let fitted = (0..input.pairs.len())
+        .filter(|&i| weights.is_none_or(|w| w[i] > 0.0))
+        .count();
+    let ceiling = ((3 * fitted).saturating_sub(6) as f64).sqrt();
+    if args.sigma.is_none() && ceiling <= report.critical_w {
+        warnings.push(format!(
+            "with sigma estimated from the residuals of {fitted} pairs, w cannot exceed \
+             sqrt(3N - 6) = {}, below the critical value {}: the test cannot flag any pair; \
+             give the a-priori --sigma",
+            fixed(ceiling, 3),
+            fixed(report.critical_w, 3)
+        ));
+    }
+    warnings.extend(report.pairs.iter().filter(|p| p.flagged).map(|p| {
+        format!(
+            "{} fails the w-test (w = {} > {} at alpha = {}): a likely blunder; it lands {} \
                  from the fit without it",
-                file.describe_pair(p.index),
-                fixed(p.w.unwrap_or(f64::NAN), 3),
-                fixed(report.critical_w, 3),
-                args.alpha,
-                fixed(p.loo_distance, 6)
-            )
-        })
-        .collect();
+            file.describe_pair(p.index),
+            fixed(p.w.unwrap_or(f64::NAN), 3),
+            fixed(report.critical_w, 3),
+            args.alpha,
+            fixed(p.loo_distance, 6)
+        )
+    }));
     warn(&warnings);
     if args.json {
         return print(&to_json(&json)?);
     }
     let mut out = format!(
-        "leave-one-out: {} on {} pairs from {}; sigma per axis {} (from the residuals), \
+        "leave-one-out: {} on {} pairs from {}; sigma per axis {} ({}), \
          critical w {} (alpha {})\n\n",
         estimator.name(),
         input.pairs.len(),
         input.file,
         fixed(report.sigma, 6),
+        if args.sigma.is_some() {
+            "given"
+        } else {
+            "from the residuals"
+        },
         fixed(report.critical_w, 3),
         args.alpha
     );

@@ -9,7 +9,7 @@ use std::time::Duration;
 use clap::Args;
 use serde::Serialize;
 
-use framereg::core::{Point3, Vector3};
+use framereg::core::Point3;
 use framereg::estimate::registry;
 use framereg::uncertainty::{
     FleSource, MonteCarlo, NoiseModel, RegistrationCovariance, SampledError, TargetError,
@@ -183,7 +183,7 @@ pub fn run(args: &UncertaintyArgs) -> Result<(), CliError> {
         )?),
         None => None,
     };
-    let origin = mapped_centroid(&input.pairs, weights, &transform);
+    let origin = covariance.centroid();
     let about = covariance.about(&origin);
     let mut rows = [[0.0; 6]; 6];
     for (i, row) in rows.iter_mut().enumerate() {
@@ -228,23 +228,6 @@ pub fn run(args: &UncertaintyArgs) -> Result<(), CliError> {
             unit,
         ))
     }
-}
-
-/// The weighted centroid of the mapped source points (target frame).
-fn mapped_centroid(
-    pairs: &[framereg::core::PointPair],
-    weights: Option<&[f64]>,
-    transform: &framereg::core::Isometry3,
-) -> Point3 {
-    let (mut sum, mut total) = (Vector3::zeros(), 0.0);
-    for (i, pair) in pairs.iter().enumerate() {
-        let w = weights.map_or(1.0, |w| w[i]);
-        if w > 0.0 {
-            sum += (transform * pair.source).coords * w;
-            total += w;
-        }
-    }
-    Point3::from(sum / total.max(f64::MIN_POSITIVE))
 }
 
 /// The Monte Carlo of the registration's method (Kabsch when the file names

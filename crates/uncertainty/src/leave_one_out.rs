@@ -19,10 +19,17 @@
 //! `i` has a blunder in an unknown direction" is `w² = eᵢᵀ Qᵢ⁻¹ eᵢ / σ²`, χ²₃ under
 //! the null hypothesis (Teunissen, "Testing Theory", Delft 2000, §4.4, the test of a
 //! 3-D point); for an isotropic `Qᵢ = qᵢᵢ I` it is Baarda's `w = ‖eᵢ‖/(σ √qᵢᵢ)`.
-//! A pair is flagged when `w > √χ²₃(1 − α)` (α = 0.001: 4.03). `σ` is the per-axis
+//! A pair is flagged by Baarda's iterative data snooping: while the largest `w`
+//! exceeds `√χ²₃(1 − α)` (α = 0.001: 4.03), that pair is flagged, the fit is redone
+//! without it and the others are tested again (one blunder leaks into the other
+//! residuals, so only the largest is rejected at a time). The reported `w` are
+//! those of the full fit. `σ` is the per-axis
 //! σ̂ of the residuals (`Σ wᵢ ‖eᵢ‖²/(3N − 6)`), or given; a blunder inflates σ̂,
 //! which makes the test conservative (Pope's τ-test uses the same statistic with
-//! the τ distribution). The cofactor is that of a least-squares fit: for a method
+//! the τ distribution). With σ̂ from the same residuals `w` cannot exceed
+//! `√(3N − 6)` (the blunder's residual cannot hold more than all of them), so at
+//! α = 0.001 (critical 4.03) no pair of a set of 7 or fewer can be flagged: give
+//! the a-priori σ there. The cofactor is that of a least-squares fit: for a method
 //! that fits a subset exactly the w of the other pairs is not meaningful.
 
 use framereg_core::{Estimator, Isometry3, Matrix3, Point3, PointPair, Problem, Vector3};
@@ -48,7 +55,7 @@ pub struct LeftOut {
     pub loo_distance: f64,
     /// Its w statistic (`None` for a pair of weight 0, or with no redundancy).
     pub w: Option<f64>,
-    /// `w` above the critical value.
+    /// Rejected by the iterative data snooping (see the module docs).
     pub flagged: bool,
     /// How far leaving it out moves the map at the source centroid.
     pub moved_translation: f64,
@@ -103,28 +110,25 @@ pub fn leave_one_out(
     pairs: &[PointPair],
     weights: Option<&[f64]>,
     target_from_source: &Isometry3,
-    sigma: Option<f64>,
+    sigma_given: Option<f64>,
     alpha: f64,
 ) -> Result<LeaveOneOut, UncertaintyError> {
+    let sigma = sigma_given;
     if !(alpha > 0.0 && alpha < 1.0) {
         return Err(UncertaintyError::InvalidProbability { value: alpha });
     }
     let weight = |i: usize| weights.map_or(1.0, |w| w[i]);
-    let (square_sum, count) = weighted_square_sum(pairs, weights, target_from_source);
-    if count < 4 {
-        return Err(UncertaintyError::NoRedundancy { pairs: count });
-    }
-    let sigma = match sigma {
-        Some(sigma) if sigma.is_finite() && sigma > 0.0 => sigma,
-        Some(sigma) => return Err(UncertaintyError::InvalidFle { value: sigma }),
-        None => (square_sum / (3 * count - 6) as f64).sqrt(),
-    };
+    let (sigma, statistics) = w_statistics(pairs, weights, target_from_source, sigma)?;
     let critical_w = chi_square_quantile(3, 1.0 - alpha).sqrt();
-    // The normal matrix H = Σ wᵢ Jᵢᵀ Jᵢ (about the origin; the cofactors do not
-    // depend on where ν is stated).
-    let mut information = nalgebra::Matrix6::zeros();
-    let mut centroid = Vector3::zeros();
-    let mut total = 0.0;
+    let flagged = data_snooping(
+        estimator,
+        pairs,
+        weights,
+        &statistics,
+        sigma_given,
+        critical_w,
+    );
+    let (mut centroid, mut total) = (Vector3::zeros(), 0.0);
     for (i, pair) in pairs.iter().enumerate() {
         let w = weight(i);
         if w > 0.0 {
@@ -132,23 +136,11 @@ pub fn leave_one_out(
             total += w;
         }
     }
-    centroid /= total;
-    let mapped_centroid = (target_from_source * Point3::from(centroid)).coords;
-    for (i, pair) in pairs.iter().enumerate() {
-        let w = weight(i);
-        if w > 0.0 {
-            let jacobian =
-                point_jacobian(&((target_from_source * pair.source).coords - mapped_centroid));
-            information += jacobian.transpose() * jacobian * w;
-        }
-    }
-    let inverse = invert_information(&information)?;
-    let source_centroid = Point3::from(centroid);
+    let source_centroid = Point3::from(centroid / total);
     let reports: Vec<Result<LeftOut, UncertaintyError>> = (0..pairs.len())
         .into_par_iter()
         .map(|i| {
             let pair = &pairs[i];
-            let w_i = weight(i);
             let residual_vector = pair.target - target_from_source * pair.source;
             let mut kept = Vec::with_capacity(pairs.len() - 1);
             let mut kept_weights = Vec::with_capacity(pairs.len() - 1);
@@ -165,21 +157,12 @@ pub fn leave_one_out(
             let refit = estimator.fit(&problem)?.target_from_source;
             let moved = refit * source_centroid - target_from_source * source_centroid;
             let turn = refit.rotation * target_from_source.rotation.inverse();
-            let w = if w_i > 0.0 {
-                let jacobian =
-                    point_jacobian(&((target_from_source * pair.source).coords - mapped_centroid));
-                let cofactor: Matrix3 =
-                    Matrix3::identity() / w_i - jacobian * inverse * jacobian.transpose();
-                standardised(&cofactor, &residual_vector, sigma)
-            } else {
-                None
-            };
             Ok(LeftOut {
                 index: i,
                 residual: residual_vector.norm(),
                 loo_distance: (pair.target - refit * pair.source).norm(),
-                w,
-                flagged: w.is_some_and(|w| w > critical_w),
+                w: statistics[i],
+                flagged: flagged[i],
                 moved_translation: moved.norm(),
                 moved_rotation_deg: turn.angle().to_degrees(),
             })
@@ -191,6 +174,114 @@ pub fn leave_one_out(
         critical_w,
         pairs: reports.into_iter().collect::<Result<_, _>>()?,
     })
+}
+
+/// The per-axis σ (given, or `√(Σ wᵢ‖eᵢ‖²/(3N − 6))`) and every pair's `w` at
+/// the fit `target_from_source` (`None` for a pair of weight 0).
+fn w_statistics(
+    pairs: &[PointPair],
+    weights: Option<&[f64]>,
+    target_from_source: &Isometry3,
+    sigma: Option<f64>,
+) -> Result<(f64, Vec<Option<f64>>), UncertaintyError> {
+    let weight = |i: usize| weights.map_or(1.0, |w| w[i]);
+    let (square_sum, count) = weighted_square_sum(pairs, weights, target_from_source);
+    if count < 4 {
+        return Err(UncertaintyError::NoRedundancy { pairs: count });
+    }
+    let sigma = match sigma {
+        Some(sigma) if sigma.is_finite() && sigma > 0.0 => sigma,
+        Some(sigma) => return Err(UncertaintyError::InvalidFle { value: sigma }),
+        None => (square_sum / (3 * count - 6) as f64).sqrt(),
+    };
+    // The normal matrix H = Σ wᵢ Jᵢᵀ Jᵢ about the mapped centroid (the cofactors
+    // do not depend on where ν is stated).
+    let (mut centroid, mut total) = (Vector3::zeros(), 0.0);
+    for (i, pair) in pairs.iter().enumerate() {
+        let w = weight(i);
+        if w > 0.0 {
+            centroid += (target_from_source * pair.source).coords * w;
+            total += w;
+        }
+    }
+    let centroid = centroid / total;
+    let mut information = nalgebra::Matrix6::zeros();
+    for (i, pair) in pairs.iter().enumerate() {
+        let w = weight(i);
+        if w > 0.0 {
+            let jacobian = point_jacobian(&((target_from_source * pair.source).coords - centroid));
+            information += jacobian.transpose() * jacobian * w;
+        }
+    }
+    let inverse = invert_information(&information)?;
+    let statistics = pairs
+        .iter()
+        .enumerate()
+        .map(|(i, pair)| {
+            let w = weight(i);
+            if w <= 0.0 {
+                return None;
+            }
+            let jacobian = point_jacobian(&((target_from_source * pair.source).coords - centroid));
+            let cofactor: Matrix3 =
+                Matrix3::identity() / w - jacobian * inverse * jacobian.transpose();
+            standardised(
+                &cofactor,
+                &(pair.target - target_from_source * pair.source),
+                sigma,
+            )
+        })
+        .collect();
+    Ok((sigma, statistics))
+}
+
+/// Baarda's iterative data snooping: while the largest `w` exceeds the critical
+/// value, flag that pair, refit without it (weight 0) and test the rest again —
+/// one blunder spreads into the other residuals, so only the largest is
+/// rejected at a time. Stops when fewer than 4 pairs would remain.
+fn data_snooping(
+    estimator: &dyn Estimator,
+    pairs: &[PointPair],
+    weights: Option<&[f64]>,
+    first: &[Option<f64>],
+    sigma: Option<f64>,
+    critical_w: f64,
+) -> Vec<bool> {
+    let mut active: Vec<f64> = (0..pairs.len())
+        .map(|i| weights.map_or(1.0, |w| w[i]))
+        .collect();
+    let mut flagged = vec![false; pairs.len()];
+    let mut statistics = first.to_vec();
+    loop {
+        let largest = statistics
+            .iter()
+            .enumerate()
+            .filter_map(|(i, w)| w.map(|w| (i, w)))
+            .fold(None, |best: Option<(usize, f64)>, (i, w)| match best {
+                Some((_, b)) if b >= w => best,
+                _ => Some((i, w)),
+            });
+        let Some((worst, w)) = largest else { break };
+        if w <= critical_w {
+            break;
+        }
+        flagged[worst] = true;
+        active[worst] = 0.0;
+        if active.iter().filter(|&&w| w > 0.0).count() < 4 {
+            break;
+        }
+        // A remaining set that cannot be refitted or tested (degenerate once the
+        // flagged pairs are out) ends the search with the flags found so far.
+        let problem = Problem::new(pairs).with_weights(&active);
+        let Ok(refit) = estimator.fit(&problem) else {
+            break;
+        };
+        match w_statistics(pairs, Some(&active), &refit.target_from_source, sigma) {
+            Ok((_, next)) => statistics = next,
+            Err(_) => break,
+        }
+    }
+    flagged
 }
 
 /// `√(eᵀ Q⁻¹ e)/σ` on the range of the cofactor `Q` (its pseudo-inverse: a

@@ -4,13 +4,15 @@
 //! Each trial draws fresh noise on the points of a noise-free copy of the problem
 //! (`qᵢ = T̂ pᵢ`), refits with the method's cheap [`Estimator::fit`], and records
 //! the error `T_trial y − T̂ y` at every target. Trials run in parallel with rayon;
-//! trial `k` draws from its own stream (ChaCha8 keyed by the seed, stream `k`) and the
+//! trial `k` draws from its own stream (xoshiro256++ seeded from the seed and `k`) and the
 //! results are reduced in trial order, so a seed gives the same bits on any number
 //! of threads.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use framereg_core::{Estimator, Isometry3, Matrix3, Point3, PointPair, Problem, Vector3};
+use framereg_core::{
+    Estimator, Isometry3, Matrix3, Point3, PointPair, Problem, RegistrationError, Vector3,
+};
 use rand::Rng;
 use rand_distr::StandardNormal;
 use rayon::prelude::*;
@@ -102,11 +104,14 @@ impl MonteCarlo {
             .collect();
         let expected: Vec<Point3> = targets.iter().map(|y| target_from_source * y).collect();
         let seed = self.seed;
-        let outcomes: Vec<_> = (0..self.trials)
-            .into_par_iter()
+        let width = targets.len().max(1);
+        let mut errors = vec![Vector3::zeros(); self.trials * width];
+        let failures: Vec<(usize, RegistrationError)> = errors
+            .par_chunks_mut(width)
+            .enumerate()
             .map_init(
                 || ideal.clone(),
-                |scratch, trial| {
+                |scratch, (trial, slots)| {
                     let mut rng = trial_rng(seed, trial);
                     for ((noisy, clean), (source_root, target_root)) in
                         scratch.iter_mut().zip(&ideal).zip(&square_roots)
@@ -118,21 +123,24 @@ impl MonteCarlo {
                     if let Some(weights) = weights {
                         problem = problem.with_weights(weights);
                     }
-                    let outcome = estimator.fit(&problem).map(|fit| {
-                        targets
-                            .iter()
-                            .zip(&expected)
-                            .map(|(y, truth)| fit.target_from_source * y - truth)
-                            .collect::<Vec<Vector3>>()
-                    });
+                    let outcome = match estimator.fit(&problem) {
+                        Ok(fit) => {
+                            for ((slot, y), truth) in slots.iter_mut().zip(targets).zip(&expected) {
+                                *slot = fit.target_from_source * y - truth;
+                            }
+                            None
+                        }
+                        Err(error) => Some((trial, error)),
+                    };
                     if let Some(progress) = progress {
                         progress.fetch_add(1, Ordering::Relaxed);
                     }
                     outcome
                 },
             )
+            .flatten()
             .collect();
-        reduce(outcomes, targets.len())
+        reduce(&errors, width, targets.len(), failures)
     }
 }
 
@@ -177,11 +185,14 @@ pub fn bootstrap(
     check_targets(targets)?;
     let expected: Vec<Point3> = targets.iter().map(|y| target_from_source * y).collect();
     let n = pairs.len();
-    let outcomes: Vec<_> = (0..trials)
-        .into_par_iter()
+    let width = targets.len().max(1);
+    let mut errors = vec![Vector3::zeros(); trials * width];
+    let failures: Vec<(usize, RegistrationError)> = errors
+        .par_chunks_mut(width)
+        .enumerate()
         .map_init(
             || (Vec::with_capacity(n), Vec::with_capacity(n)),
-            |(resampled, resampled_weights): &mut (Vec<PointPair>, Vec<f64>), trial| {
+            |(resampled, resampled_weights): &mut (Vec<PointPair>, Vec<f64>), (trial, slots)| {
                 let mut rng = trial_rng(seed, trial);
                 resampled.clear();
                 resampled_weights.clear();
@@ -194,21 +205,24 @@ pub fn bootstrap(
                 if weights.is_some() {
                     problem = problem.with_weights(resampled_weights);
                 }
-                let outcome = estimator.fit(&problem).map(|fit| {
-                    targets
-                        .iter()
-                        .zip(&expected)
-                        .map(|(y, truth)| fit.target_from_source * y - truth)
-                        .collect::<Vec<Vector3>>()
-                });
+                let outcome = match estimator.fit(&problem) {
+                    Ok(fit) => {
+                        for ((slot, y), truth) in slots.iter_mut().zip(targets).zip(&expected) {
+                            *slot = fit.target_from_source * y - truth;
+                        }
+                        None
+                    }
+                    Err(error) => Some((trial, error)),
+                };
                 if let Some(progress) = progress {
                     progress.fetch_add(1, Ordering::Relaxed);
                 }
                 outcome
             },
         )
+        .flatten()
         .collect();
-    reduce(outcomes, targets.len())
+    reduce(&errors, width, targets.len(), failures)
 }
 
 /// Three independent standard normal draws.

@@ -31,37 +31,37 @@ pub struct Sampled {
     pub targets: Vec<SampledError>,
 }
 
-/// Reduces per-trial errors (in trial order; an `Err` is a failed trial) at
-/// `target_count` targets.
+/// Reduces a run's errors: `errors` holds `width` slots per trial, in trial
+/// order, of which the first `target_count` are the targets' errors; `failures`
+/// are the failed trials (ascending), whose slots are skipped.
 pub(crate) fn reduce(
-    outcomes: Vec<Result<Vec<Vector3>, RegistrationError>>,
+    errors: &[Vector3],
+    width: usize,
     target_count: usize,
+    failures: Vec<(usize, RegistrationError)>,
 ) -> Result<Sampled, UncertaintyError> {
-    let trials = outcomes.len();
-    let mut first_failure = None;
-    let mut norms: Vec<Vec<f64>> = vec![Vec::with_capacity(trials); target_count];
-    let mut covariances = vec![Matrix3::zeros(); target_count];
-    let mut failed = 0;
-    for outcome in outcomes {
-        match outcome {
-            Ok(errors) => {
-                for (k, error) in errors.iter().enumerate() {
-                    norms[k].push(error.norm());
-                    covariances[k] += error * error.transpose();
-                }
-            }
-            Err(error) => {
-                failed += 1;
-                first_failure.get_or_insert(error);
-            }
-        }
-    }
+    let trials = errors.len() / width.max(1);
+    let failed = failures.len();
     let succeeded = trials - failed;
+    let mut failures = failures.into_iter().peekable();
+    let first_failure = failures.peek().map(|(_, e)| e.clone());
     if succeeded == 0 {
         return Err(match first_failure {
             Some(first) => UncertaintyError::AllTrialsFailed { trials, first },
             None => UncertaintyError::NoTrials,
         });
+    }
+    let mut norms: Vec<Vec<f64>> = vec![Vec::with_capacity(succeeded); target_count];
+    let mut covariances = vec![Matrix3::zeros(); target_count];
+    for (trial, slots) in errors.chunks(width.max(1)).enumerate() {
+        if failures.peek().is_some_and(|(index, _)| *index == trial) {
+            failures.next();
+            continue;
+        }
+        for (k, error) in slots[..target_count].iter().enumerate() {
+            norms[k].push(error.norm());
+            covariances[k] += error * error.transpose();
+        }
     }
     let targets = norms
         .into_iter()
