@@ -6,7 +6,9 @@
 //!   (target: within 4×);
 //! - `monte_carlo/100000`: 100 000 Monte Carlo trials of a 3-point registration
 //!   through `MonteCarlo::run` against 100 000 bare `three_point_transform` calls
-//!   on pre-drawn triples, both on two threads (target: within 3×);
+//!   on pre-drawn triples, both on two threads (target: within 3×), and
+//!   `ThreePoint::fit` through `&dyn Estimator` on the same triples (where the
+//!   time goes);
 //! - `placement/3-of-500`: choosing 3 of 500 candidates exhaustively (the mean
 //!   objective over a 1 000-point region, 20 708 500 layouts) against the bare
 //!   enumeration of the same triples (target: under 10 s on 2 cores).
@@ -17,7 +19,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use framereg_core::{Isometry3, Point3, PointPair, Vector3};
+use framereg_core::{Estimator, Isometry3, Point3, PointPair, Problem, Vector3};
 use framereg_estimators::{ThreePoint, three_point_transform};
 use framereg_uncertainty::{
     MonteCarlo, NoiseModel, Objective, RegistrationCovariance, choose_layout_within,
@@ -137,6 +139,31 @@ fn monte_carlo(c: &mut Criterion) {
                     .map(|(source, target)| {
                         three_point_transform(*source, *target)
                             .map_or(0.0, |t| t.translation.vector.x)
+                    })
+                    .sum::<f64>()
+            })
+        })
+    });
+    // Where the time goes: the method's own cheap fit through `&dyn Estimator`
+    // on the same pre-drawn triples (no noise drawing, no bookkeeping).
+    let problems: Vec<Vec<PointPair>> = triples
+        .iter()
+        .map(|(source, target)| {
+            (0..3)
+                .map(|i| PointPair::new(source[i], target[i]))
+                .collect()
+        })
+        .collect();
+    let dyn_method: &dyn Estimator = &method;
+    group.bench_function("dyn-fit-three-point", |b| {
+        b.iter(|| {
+            pool.install(|| {
+                black_box(&problems)
+                    .par_iter()
+                    .map(|pairs| {
+                        dyn_method
+                            .fit(&Problem::new(pairs))
+                            .map_or(0.0, |fit| fit.target_from_source.translation.vector.x)
                     })
                     .sum::<f64>()
             })

@@ -89,7 +89,7 @@ impl MonteCarlo {
         noise.check_length(pairs.len())?;
         check_targets(targets)?;
         let weight = |i: usize| weights.map_or(1.0, |w| w[i]);
-        let square_roots: Vec<(Matrix3, Matrix3)> = (0..pairs.len())
+        let square_roots: Vec<(Option<Matrix3>, Option<Matrix3>)> = (0..pairs.len())
             .map(|i| {
                 let covariance = noise.point_covariance(i, weight(i));
                 (
@@ -113,11 +113,16 @@ impl MonteCarlo {
                 || ideal.clone(),
                 |scratch, (trial, slots)| {
                     let mut rng = trial_rng(seed, trial);
-                    for ((noisy, clean), (source_root, target_root)) in
-                        scratch.iter_mut().zip(&ideal).zip(&square_roots)
+                    for ((noisy, clean), roots) in scratch.iter_mut().zip(&ideal).zip(&square_roots)
                     {
-                        noisy.source = clean.source + source_root * normal3(&mut rng);
-                        noisy.target = clean.target + target_root * normal3(&mut rng);
+                        // A point without noise draws nothing (the isotropic
+                        // models put a pair's noise on its target point).
+                        if let Some(source_root) = &roots.0 {
+                            noisy.source = clean.source + source_root * normal3(&mut rng);
+                        }
+                        if let Some(target_root) = &roots.1 {
+                            noisy.target = clean.target + target_root * normal3(&mut rng);
+                        }
                     }
                     let mut problem = Problem::new(scratch).with_seed(seed ^ trial as u64);
                     if let Some(weights) = weights {
@@ -235,14 +240,14 @@ fn normal3(rng: &mut impl Rng) -> Vector3 {
 }
 
 /// A square root `L` of a positive semi-definite covariance (`L Lᵀ = Σ`), by the
-/// eigen-decomposition so that singular covariances are fine.
-fn square_root(covariance: &Matrix3) -> Matrix3 {
+/// eigen-decomposition so that singular covariances are fine; `None` for zero.
+fn square_root(covariance: &Matrix3) -> Option<Matrix3> {
     if covariance.iter().all(|&c| c == 0.0) {
-        return Matrix3::zeros();
+        return None;
     }
     let eigen = covariance.symmetric_eigen();
     let roots = eigen.eigenvalues.map(|l| l.max(0.0).sqrt());
-    eigen.eigenvectors * Matrix3::from_diagonal(&roots)
+    Some(eigen.eigenvectors * Matrix3::from_diagonal(&roots))
 }
 
 /// Every target finite.
