@@ -455,3 +455,69 @@ fn advise_chooses_a_layout_that_beats_the_paper_s_triangles_and_writes_its_map()
     ]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn verification_points_are_reported_beside_the_prediction() {
+    let scratch = Scratch::new("cli-uncertainty", "verify");
+    let (pairs, reg) = register(
+        &scratch,
+        "cell",
+        &pairs_csv(10, 20.0, [500.0, -20.0, 7.0], 0.1, &no_extra, ""),
+    );
+    let targets = scratch.write("t.csv", "x,y,z\n200,200,100\n");
+    // Verification points of the same cell, and of a cell 2 units off (systematic).
+    let good = scratch.write(
+        "good.csv",
+        &pairs_csv(6, 20.0, [500.0, -20.0, 7.0], 0.1, &no_extra, ""),
+    );
+    let off = scratch.write(
+        "off.csv",
+        &pairs_csv(6, 20.0, [502.0, -20.0, 7.0], 0.1, &no_extra, ""),
+    );
+    let run = |verify: &std::path::Path, json: bool| {
+        let mut args = vec![
+            "uncertainty",
+            "--registration",
+            p(&reg),
+            "--pairs",
+            p(&pairs),
+            "--targets",
+            p(&targets),
+            "--verify",
+            p(verify),
+        ];
+        if json {
+            args.push("--json");
+        }
+        framereg(&args)
+    };
+    let value = json(&run(&good, true));
+    let verification = &value["verification"];
+    assert_eq!(verification["points"].as_array().unwrap().len(), 6);
+    assert_eq!(verification["points"][0]["line"], 2);
+    let (measured, predicted) = (
+        verification["measured_rms"].as_f64().unwrap(),
+        verification["predicted_rms"].as_f64().unwrap(),
+    );
+    assert!(measured < 2.0 * predicted, "{measured} vs {predicted}");
+    let value = json(&run(&off, true));
+    assert!(value["verification"]["measured_rms"].as_f64().unwrap() > 1.5);
+    let out = run(&off, false);
+    assert_success(&out);
+    assert_mentions(
+        &stdout(&out),
+        &["verification points (6)", "mostly systematic"],
+    );
+    // Without --verify the JSON has no verification field (the fields only).
+    let out = framereg(&[
+        "uncertainty",
+        "--registration",
+        p(&reg),
+        "--pairs",
+        p(&pairs),
+        "--targets",
+        p(&targets),
+        "--json",
+    ]);
+    assert!(json(&out).get("verification").is_none());
+}

@@ -48,7 +48,9 @@ uncorrelated. A robot's error is mostly systematic, not random: where you have \
 verification points, compare their measured error with this prediction.
 
 --monte-carlo N re-runs the registration's method N times on noise drawn from \
-the same model and reports the sampled RMS and 95 % radius beside the prediction.";
+the same model and reports the sampled RMS and 95 % radius beside the prediction. \
+--verify VERIFY.csv (a pair file of points not used in the fit) reports their \
+measured error beside the predicted one.";
 
 const AFTER_HELP: &str = "\
 Examples:
@@ -59,7 +61,8 @@ JSON fields: fle {value, from (residuals, given or covariances)}, covariance (6x
 of [omega (rad), nu], a left perturbation in the target frame, nu stated at \
 covariance_origin), covariance_origin (the centroid of the mapped pairs, target \
 frame), targets [{point (as given, source frame), rms, covariance (3x3, target \
-frame), radius_95, monte_carlo {trials, rms, radius_95} or null}].";
+frame), radius_95, monte_carlo {trials, rms, radius_95} or null}]; with --verify also \
+verification {points [{line, measured, predicted_rms}], measured_rms, predicted_rms}.";
 
 /// Arguments of `framereg uncertainty`.
 #[derive(Debug, Args)]
@@ -93,9 +96,28 @@ pub struct UncertaintyArgs {
     #[arg(long, value_name = "N", default_value_t = framereg::core::DEFAULT_SEED)]
     pub seed: u64,
 
+    /// Verification pairs not used in the fit (a pair file): their measured
+    /// error beside the prediction.
+    #[arg(long, value_name = "VERIFY.csv")]
+    pub verify: Option<PathBuf>,
+
     /// Print one JSON object instead of the readable report.
     #[arg(long)]
     pub json: bool,
+}
+
+#[derive(Debug, Serialize)]
+struct VerificationPointJson {
+    line: usize,
+    measured: f64,
+    predicted_rms: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct VerificationJson {
+    points: Vec<VerificationPointJson>,
+    measured_rms: f64,
+    predicted_rms: f64,
 }
 
 #[derive(Debug, Serialize)]
@@ -126,6 +148,8 @@ struct UncertaintyJson {
     covariance: [[f64; 6]; 6],
     covariance_origin: [f64; 3],
     targets: Vec<TargetJson>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    verification: Option<VerificationJson>,
 }
 
 /// Runs `framereg uncertainty`.
@@ -142,6 +166,9 @@ pub fn run(args: &UncertaintyArgs) -> Result<(), CliError> {
         ],
         None,
     )?;
+    if let Some(verify) = &args.verify {
+        check_files(&[("VERIFY", verify)], None)?;
+    }
     let registration = load(&args.registration)?;
     let registration_name = display_name(&args.registration);
     if registration.scale != 1.0 {
@@ -215,6 +242,10 @@ pub fn run(args: &UncertaintyArgs) -> Result<(), CliError> {
                 }),
             })
             .collect(),
+        verification: match &args.verify {
+            Some(path) => Some(verification(path, &covariance, &noise, &transform)?),
+            None => None,
+        },
     };
     if args.json {
         print(&to_json(&report)?)
@@ -228,6 +259,41 @@ pub fn run(args: &UncertaintyArgs) -> Result<(), CliError> {
             unit,
         ))
     }
+}
+
+/// The measured error of verification pairs beside its prediction: the
+/// predicted RMS of `‖q − T̂ p‖` is `√(TRE²(p) + FLE²)`, the registration's
+/// error and the verification point's own measurement error (the FLE of a unit
+/// weight pair; per-point covariances give no FLE for a new point, so their RMS
+/// is used).
+fn verification(
+    path: &std::path::Path,
+    covariance: &RegistrationCovariance,
+    noise: &NoiseModel,
+    transform: &framereg::core::Isometry3,
+) -> Result<VerificationJson, CliError> {
+    let input = super::csv_input::read_pairs(path)?;
+    let field = covariance.rms_field();
+    let fle = noise.fle();
+    let points: Vec<VerificationPointJson> = input
+        .pairs
+        .iter()
+        .zip(&input.lines)
+        .map(|(pair, &line)| VerificationPointJson {
+            line,
+            measured: (pair.target - transform * pair.source).norm(),
+            predicted_rms: (field.mean_square(&pair.source) + fle * fle).sqrt(),
+        })
+        .collect();
+    let n = points.len().max(1) as f64;
+    let rms = |f: &dyn Fn(&VerificationPointJson) -> f64| {
+        (points.iter().map(|p| f(p) * f(p)).sum::<f64>() / n).sqrt()
+    };
+    Ok(VerificationJson {
+        measured_rms: rms(&|p| p.measured),
+        predicted_rms: rms(&|p| p.predicted_rms),
+        points,
+    })
 }
 
 /// The Monte Carlo of the registration's method (Kabsch when the file names
@@ -341,6 +407,20 @@ fn readable(
     }
     out.push_str(&format!("\npredicted error at the targets ({unit}):\n"));
     out.push_str(&table.render("  "));
+    if let Some(verification) = &report.verification {
+        out.push_str(&format!(
+            "\nverification points ({}): measured RMS error {} against {} predicted (the \
+             registration's error and the points' own FLE){}\n",
+            verification.points.len(),
+            fixed(verification.measured_rms, 6),
+            fixed(verification.predicted_rms, 6),
+            if verification.measured_rms > 2.0 * verification.predicted_rms {
+                ": well above the prediction, so the error is mostly systematic, not noise"
+            } else {
+                ""
+            }
+        ));
+    }
     out.push_str(
         "\nThe residual of one registration does not predict its error (FRE and TRE are \
          uncorrelated): this prediction comes from the FLE and the layout. A robot's error is \
