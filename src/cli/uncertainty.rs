@@ -19,10 +19,14 @@ use framereg::uncertainty::{
 use super::covariance_columns::read_pairs_with_covariances;
 use super::csv_input::display_name;
 use super::error::{CliError, Location};
-use super::output::{check_files, print, to_json};
+use super::output::{check_files, print, to_json, warn};
 use super::registration_file::load;
 use super::report::{Table, fixed};
 use super::targets::read_targets;
+
+/// The methods whose first-order covariance the prediction is (unweighted or
+/// weighted least squares over all pairs).
+const LEAST_SQUARES: [&str; 2] = ["kabsch", "horn"];
 
 /// Monte Carlo runs of at least this many trials show a progress bar (on a
 /// terminal).
@@ -181,6 +185,15 @@ pub fn run(args: &UncertaintyArgs) -> Result<(), CliError> {
         ));
     }
     let transform = registration.target_from_source;
+    if let Some(method) = registration.file.method.as_deref()
+        && !LEAST_SQUARES.contains(&method)
+    {
+        warn(&[format!(
+            "{registration_name} was fitted by {method}; the prediction is that of a \
+             least-squares fit of all pairs (kabsch), which {method} is not: its own error \
+             is measured by --monte-carlo"
+        )]);
+    }
     let pairs = read_pairs_with_covariances(&args.pairs)?;
     let input = &pairs.input;
     let weights = input.weights.as_deref();
