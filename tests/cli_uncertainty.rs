@@ -327,7 +327,7 @@ fn loo_flags_a_blunder_by_name_and_line() {
     assert_eq!(flagged[0]["index"], 4);
     assert_eq!(flagged[0]["line"], 6);
     assert_eq!(flagged[0]["name"], "station-4");
-    assert_mentions(&stderr(&out), &["pair 4 (line 6) \"station-4\"", "w-test"]);
+    assert_mentions(&stderr(&out), &["pair 4 \"station-4\" (line 6)", "w-test"]);
     // The clean set: nothing flagged.
     let clean = scratch.write(
         "clean.csv",

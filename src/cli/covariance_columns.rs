@@ -1,9 +1,9 @@
 //! Pair files with per-point covariance columns: `src_cxx,src_cxy,src_cxz,
 //! src_cyy,src_cyz,src_czz` (the source point's covariance, in the source frame)
 //! and/or the same with `dst_` (the target point's, in the target frame), in the
-//! file's unit squared; and an optional `name` column naming each pair. The pairs
-//! themselves are read by the ordinary reader ([`pairs_from_table`]); this file
-//! only takes those columns off first.
+//! file's unit squared. The pairs themselves (and their names, weights and
+//! unit) are read by the ordinary reader ([`pairs_from_table`]); this file only
+//! takes the covariance columns off first.
 
 use std::path::Path;
 
@@ -25,23 +25,16 @@ pub struct PairsWithCovariances {
     pub input: PairsFile,
     /// One per pair, when the file has `src_c..` and/or `dst_c..` columns.
     pub covariances: Option<Vec<PointCovariance>>,
-    /// One per pair, when the file has a `name` column.
+    /// One per pair, when the file has a `name` column (the reader's).
     pub names: Option<Vec<String>>,
 }
 
 impl PairsWithCovariances {
-    /// "pair 4 (line 7, \"st5\")": the pair by index, line and name.
+    /// "pair 4 \"st5\" (line 7)": the pair by index, name and line.
     pub fn describe_pair(&self, index: usize) -> String {
-        let described = self.input.describe_pair(index);
-        match self.names.as_ref().and_then(|names| names.get(index)) {
-            Some(name) => format!("{described} {name:?}"),
-            None => described,
-        }
+        self.input.describe_pair(index)
     }
 }
-
-/// The optional column naming each pair.
-pub const NAME_COLUMN: &str = "name";
 
 /// The covariance column names of a frame's prefix (`src` or `dst`).
 fn column_names(prefix: &str) -> [String; 6] {
@@ -60,16 +53,10 @@ pub fn read_pairs_with_covariances(path: &Path) -> Result<PairsWithCovariances, 
     let table = parse_table(&name, &text, "pair")?;
     let source = frame_columns(&table, "src")?;
     let target = frame_columns(&table, "dst")?;
-    let name_column = table.column_index(NAME_COLUMN);
-    let covariance_columns: Vec<usize> = source
-        .iter()
-        .chain(&target)
-        .flatten()
-        .copied()
-        .chain(name_column)
-        .collect();
+    let covariance_columns: Vec<usize> = source.iter().chain(&target).flatten().copied().collect();
     let pairs_table = Table {
         file: table.file.clone(),
+        unit: table.unit.clone(),
         header_line: table.header_line,
         columns: keep(&table.columns, &covariance_columns),
         rows: table
@@ -82,13 +69,7 @@ pub fn read_pairs_with_covariances(path: &Path) -> Result<PairsWithCovariances, 
             .collect(),
     };
     let input = pairs_from_table(&pairs_table)?;
-    let names = name_column.map(|column| {
-        table
-            .rows
-            .iter()
-            .map(|row| row.fields[column].clone())
-            .collect()
-    });
+    let names = input.names.clone();
     if source.is_none() && target.is_none() {
         return Ok(PairsWithCovariances {
             input,

@@ -5,6 +5,7 @@ pub mod advise;
 pub mod args;
 pub mod associate;
 pub mod average;
+pub mod completions;
 pub mod convert;
 pub mod cop;
 pub mod covariance_columns;
@@ -12,20 +13,27 @@ pub mod covariance_of_fit;
 pub mod csv_input;
 pub mod demo;
 pub mod error;
+pub mod evaluate;
 pub mod json_input;
 pub mod ks;
+pub mod line_reader;
 pub mod local;
 pub mod loo;
 pub mod methods;
 pub mod output;
 pub mod pairs;
+pub mod pairs_output;
+pub mod progress;
 pub mod register;
 pub mod registration_file;
 pub mod report;
 pub mod simulate;
+pub mod study_text;
 pub mod targets;
 pub mod uncertainty;
+pub mod unit;
 pub mod userframe;
+pub mod warnings;
 
 use std::process::ExitCode;
 
@@ -42,8 +50,9 @@ in a source frame (the robot base R) onto the same points measured in a target f
 NIST 3-point method (Marvel & Van Wyk) and least-squares estimators over any number \
 of points, and says how well the points fit.
 
-Lengths are in the input's unit (millimetres in the paper and the reports); angles \
-are degrees in files and reports.";
+Lengths are in the input's unit, which --unit (mm, m, um, in) or a `# unit: m` \
+line in the input declares; undeclared, reports say \"input units\". Angles are \
+degrees in files and reports.";
 
 const AFTER_HELP: &str = "\
 Examples:
@@ -58,6 +67,7 @@ Examples:
   framereg average short.json long.json cop.json --method chordal   # one registration from several
   framereg local pairs.csv --zones auto --blend -o cell-local.json  # a registration per zone
   framereg convert --model cell-local.json --pose \"100, 50, 20, 180, 0, 90\"
+  framereg completions bash > ~/.local/share/bash-completion/completions/framereg
 
 Exit status: 0 on success, 1 for bad input data or a failed registration, 2 for a \
 command line that cannot be acted on.";
@@ -99,7 +109,7 @@ pub enum Command {
     /// Two-sample Kolmogorov-Smirnov test on one column of two CSV files.
     #[command(long_about = ks::LONG_ABOUT)]
     Ks(ks::KsArgs),
-    /// Register a built-in simulated work cell with every estimator and compare.
+    /// Reproduce the NIST paper on the built-in digital twin, beside the project's methods.
     #[command(long_about = demo::LONG_ABOUT)]
     Demo(demo::DemoArgs),
     /// Point pairs from two pose streams (TUM or KITTI), matched by time or line.
@@ -129,6 +139,12 @@ pub enum Command {
     /// Choose where to put the registration points; the predicted error map.
     #[command(long_about = advise::LONG_ABOUT)]
     Advise(advise::AdviseArgs),
+    /// Evaluate registration methods by the paper's test method on a scenario.
+    #[command(long_about = evaluate::LONG_ABOUT)]
+    Evaluate(evaluate::EvaluateArgs),
+    /// Print a shell completion script (bash, zsh, fish, powershell, elvish).
+    #[command(long_about = completions::LONG_ABOUT)]
+    Completions(completions::CompletionsArgs),
 }
 
 /// Runs the subcommand.
@@ -152,6 +168,8 @@ pub fn run(cli: &Cli) -> Result<(), CliError> {
         Command::Uncertainty(args) => uncertainty::run(args),
         Command::Loo(args) => loo::run(args),
         Command::Advise(args) => advise::run(args),
+        Command::Evaluate(args) => evaluate::run(args),
+        Command::Completions(args) => completions::run(args),
     }
 }
 
@@ -198,6 +216,8 @@ fn name(command: &Command) -> &'static str {
         Command::Uncertainty(_) => "uncertainty",
         Command::Loo(_) => "loo",
         Command::Advise(_) => "advise",
+        Command::Evaluate(_) => "evaluate",
+        Command::Completions(_) => "completions",
     }
 }
 

@@ -285,7 +285,7 @@ fn verification(
     noise: &NoiseModel,
     transform: &framereg::core::Isometry3,
 ) -> Result<VerificationJson, CliError> {
-    let input = super::csv_input::read_pairs(path)?;
+    let input = super::csv_input::read_pairs(path, super::csv_input::DEFAULT_MAX_PAIRS)?;
     let field = covariance.rms_field();
     let fle = noise.fle();
     let points: Vec<VerificationPointJson> = input
