@@ -56,7 +56,7 @@ pub fn read_pairs_with_covariances(path: &Path) -> Result<PairsWithCovariances, 
     let covariance_columns: Vec<usize> = source.iter().chain(&target).flatten().copied().collect();
     let pairs_table = Table {
         file: table.file.clone(),
-        unit: table.unit.clone(),
+        unit: table.unit,
         header_line: table.header_line,
         columns: keep(&table.columns, &covariance_columns),
         rows: table
