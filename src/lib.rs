@@ -16,9 +16,10 @@
 //! | [`pose`] | poses in the robot vendors' conventions (`xyzrpy`, `ur`, `kuka`, `fanuc`, `abb`, `matrix`) |
 //! | [`stats`] | summaries, correlation, the two-sample Kolmogorov–Smirnov test (`framereg-bench`) |
 //! | [`metrics`] | rotation and translation errors between transforms, residuals |
-//! | [`bench`] | the evaluation harness behind `framereg evaluate` and `framereg demo` (the paper's test method over any methods), and the statistics (`framereg-bench`) |
+//! | [`bench`](mod@bench) | the evaluation harness behind `framereg evaluate` and `framereg demo` (the paper's test method over any methods), and the statistics (`framereg-bench`) |
 //! | [`sim`] | the digital twin of the paper's work cell and its scenarios (`framereg-sim`) |
 //! | [`acquire`] | point pairs from force/torque contacts, repeated readings, pose streams, pendant transcriptions (`framereg-acquire`) |
+//! | [`uncertainty`] | how wrong a registration is and where: FLE, predicted TRE and its 95 % radius, the 6×6 covariance, Monte Carlo, leave-one-out blunder tests, point placement (`framereg-uncertainty`) |
 //! | [`fuse`] | SE(3) averaging of registrations, local registrations, error-field models (`framereg-fusion`) |
 //! | [`core`], [`estimators`] | the underlying crates, whole |
 //!
