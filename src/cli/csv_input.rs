@@ -703,12 +703,12 @@ pub fn read_pairs(path: &Path, max_pairs: usize) -> Result<PairsFile, CliError> 
     Ok(pairs)
 }
 
-/// The point pairs of a parsed table (the reader's unit tests; the command
-/// line streams with [`read_pairs`]).
+/// The point pairs of a parsed table (the reader's unit tests, and
+/// `covariance_columns`, which takes its own columns off first; the command
+/// line otherwise streams with [`read_pairs`]).
 ///
 /// # Errors
 /// A missing or unknown column, no data lines, a field that is not a finite number.
-#[cfg(test)]
 pub fn pairs_from_table(table: &Table) -> Result<PairsFile, CliError> {
     let columns = pair_columns(table)?;
     if table.rows.is_empty() {

@@ -1,6 +1,7 @@
 //! The `framereg` command line: argument parsing (clap derive), dispatch to one
 //! module per subcommand, and error reporting with exit statuses.
 
+pub mod advise;
 pub mod args;
 pub mod associate;
 pub mod average;
@@ -8,6 +9,8 @@ pub mod average_checks;
 pub mod completions;
 pub mod convert;
 pub mod cop;
+pub mod covariance_columns;
+pub mod covariance_of_fit;
 pub mod csv_input;
 pub mod demo;
 pub mod error;
@@ -17,6 +20,7 @@ pub mod json_input;
 pub mod ks;
 pub mod line_reader;
 pub mod local;
+pub mod loo;
 pub mod methods;
 pub mod output;
 pub mod pairs;
@@ -28,6 +32,8 @@ pub mod report;
 pub mod signals;
 pub mod simulate;
 pub mod study_text;
+pub mod targets;
+pub mod uncertainty;
 pub mod unit;
 pub mod userframe;
 pub mod warnings;
@@ -127,6 +133,15 @@ pub enum Command {
     /// Write a simulated work-cell scenario (framereg-sim) as CSV and JSON files.
     #[command(long_about = simulate::LONG_ABOUT)]
     Simulate(simulate::SimulateArgs),
+    /// Predict a registration's error at target points (TRE, 95 % radius, 6x6 covariance).
+    #[command(long_about = uncertainty::LONG_ABOUT)]
+    Uncertainty(uncertainty::UncertaintyArgs),
+    /// Leave each pair out; flag blunders by Baarda's w-test.
+    #[command(long_about = loo::LONG_ABOUT)]
+    Loo(loo::LooArgs),
+    /// Choose where to put the registration points; the predicted error map.
+    #[command(long_about = advise::LONG_ABOUT)]
+    Advise(advise::AdviseArgs),
     /// Evaluate registration methods by the paper's test method on a scenario.
     #[command(long_about = evaluate::LONG_ABOUT)]
     Evaluate(evaluate::EvaluateArgs),
@@ -153,6 +168,9 @@ pub fn run(cli: &Cli) -> Result<(), CliError> {
         Command::Average(args) => average::run(args),
         Command::Local(args) => local::run(args),
         Command::Simulate(args) => simulate::run(args),
+        Command::Uncertainty(args) => uncertainty::run(args),
+        Command::Loo(args) => loo::run(args),
+        Command::Advise(args) => advise::run(args),
         Command::Evaluate(args) => evaluate::run(args),
         Command::Completions(args) => completions::run(args),
     }
@@ -198,6 +216,9 @@ fn name(command: &Command) -> &'static str {
         Command::Average(_) => "average",
         Command::Local(_) => "local",
         Command::Simulate(_) => "simulate",
+        Command::Uncertainty(_) => "uncertainty",
+        Command::Loo(_) => "loo",
+        Command::Advise(_) => "advise",
         Command::Evaluate(_) => "evaluate",
         Command::Completions(_) => "completions",
     }

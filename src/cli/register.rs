@@ -12,6 +12,7 @@ use framereg::core::{
 use framereg::estimate::{Problem, registry};
 
 use super::args::{MaxPairsArgs, UnitArgs, parse_param};
+use super::covariance_of_fit::with_fit_covariance;
 use super::csv_input::{PAIR_COLUMNS, PairsFile, read_pairs};
 use super::error::{CliError, Location};
 use super::output::{check_files, print, write_atomically};
@@ -80,7 +81,11 @@ null), inliers (null \
 unless the method classifies or some weights are 0; rms and max_residual are \
 over the inliers then), weights (a robust method's final per-pair \
 weights; null otherwise), diagnostics (warnings as strings, geometry, \
-consistency, reflection, triangle, ...).
+consistency, reflection, triangle, ...), and covariance (6x6, [omega, nu], left \
+perturbation in the target frame, as `average --method covariance` reads it: \
+the first-order covariance of the fit under the noise its residuals show, \
+written only for a rigid fit of more than 3 pairs whose residuals are above \
+rounding level).
 
 Run `framereg methods` for the estimators and their parameters.";
 
@@ -159,12 +164,18 @@ pub fn run(args: &RegisterArgs) -> Result<(), CliError> {
     if let Some(message) = extent_warning(unit, &input.pairs) {
         warnings.push(message);
     }
-    let json = render(&registration_file(
+    let file = registration_file(
         &registration,
         &input,
         unit,
         diagnostics_json(&registration, &warnings)?,
-    )?)?;
+    )?;
+    let json = render(&with_fit_covariance(
+        file,
+        &registration,
+        &input.pairs,
+        input.weights.as_deref(),
+    ))?;
     if let Some(path) = &args.output {
         write_atomically(path, json.as_bytes())?;
     }
