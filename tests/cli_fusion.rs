@@ -157,8 +157,15 @@ fn chordal_and_elementwise_differ_on_rotated_inputs() {
     let chordal = framereg(&["average", p(&a), p(&b), "--method", "chordal"]);
     assert!(chordal.status.success(), "{}", stderr(&chordal));
     assert!(stdout(&chordal).contains("target_from_source"));
+    // A proper mean is rigid: no defect warning (the two inputs, 40° apart,
+    // are warned about as most likely of different frames).
     assert!(
-        !stderr(&chordal).contains("warning:"),
+        !stderr(&chordal).contains("not a rigid transform"),
+        "{}",
+        stderr(&chordal)
+    );
+    assert!(
+        stderr(&chordal).contains("40.0 deg apart"),
         "{}",
         stderr(&chordal)
     );

@@ -9,12 +9,13 @@ use serde::Serialize;
 use framereg::core::{Isometry3, Mapping};
 use framereg::pose::{Pose, PoseConvention, PoseError};
 use framereg_fusion::FusionModel;
+use framereg_fusion::region::fitted_region;
 
 use super::args::{ConventionArg, UnitArgs};
 use super::csv_input::display_name;
 use super::error::CliError;
 use super::json_input::read_json;
-use super::output::{print, to_json};
+use super::output::{print, to_json, warn};
 use super::registration_file::load;
 use super::report::pose_values;
 
@@ -107,6 +108,8 @@ struct ConvertJson<'a> {
     direction: &'a str,
     input: Vec<f64>,
     pose: Vec<f64>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    warnings: Vec<String>,
 }
 
 /// Runs `framereg convert`.
@@ -130,6 +133,7 @@ pub fn run(args: &ConvertArgs) -> Result<(), CliError> {
         "source-to-target"
     };
     let mut unit = args.unit.unit().map(|unit| unit.symbol().to_string());
+    let mut warnings = Vec::new();
     let mapped = match (&args.registration, &args.model) {
         (Some(path), _) => {
             let registration = load(path)?;
@@ -150,7 +154,11 @@ pub fn run(args: &ConvertArgs) -> Result<(), CliError> {
                 registration.map_pose(pose.as_isometry())
             }
         }
-        (None, Some(path)) => map_through_model(path, pose.as_isometry(), args.inverse)?,
+        (None, Some(path)) => {
+            let (mapped, outside) = map_through_model(path, pose.as_isometry(), args.inverse)?;
+            warnings.extend(outside);
+            mapped
+        }
         (None, None) => {
             return Err(CliError::usage(
                 "give --registration FILE or --model MODEL.json",
@@ -165,10 +173,13 @@ pub fn run(args: &ConvertArgs) -> Result<(), CliError> {
             direction,
             input: pose.to_values(convention),
             pose: mapped.to_values(convention),
+            warnings: warnings.clone(),
         };
+        warn(&warnings);
         print(&to_json(&json)?)
     } else {
         let values = mapped.to_values(convention);
+        warn(&warnings);
         print(&format!(
             "{}\n",
             pose_values(&values, args.decimals.map(usize::from))
@@ -176,21 +187,53 @@ pub fn run(args: &ConvertArgs) -> Result<(), CliError> {
     }
 }
 
-/// Maps `pose` through the fusion model in `path` (backwards with `inverse`).
-fn map_through_model(path: &Path, pose: &Isometry3, inverse: bool) -> Result<Isometry3, CliError> {
+/// Maps `pose` through the fusion model in `path` (backwards with `inverse`),
+/// with a warning when the pose lies outside the region the model was fitted
+/// in ([`fitted_region`]).
+fn map_through_model(
+    path: &Path,
+    pose: &Isometry3,
+    inverse: bool,
+) -> Result<(Isometry3, Option<String>), CliError> {
     let name = display_name(path);
     let model: FusionModel = read_json(path, "a fusion model file")?;
-    if inverse {
+    let mapped = if inverse {
         model.inverse_map_pose(pose).ok_or_else(|| {
             CliError::Failed(format!(
                 "{name}: the {} model cannot map poses back from the target frame (it has no \
                  inverse there); --inverse is not available for it",
                 model.kind()
             ))
-        })
+        })?
     } else {
-        Ok(model.map_pose(pose))
-    }
+        model.map_pose(pose)
+    };
+    let in_source = if inverse { mapped } else { *pose };
+    let point = framereg::core::Point3::from(in_source.translation.vector);
+    let short = |value: f64| {
+        if value == 0.0 || (1e-3..1e7).contains(&value.abs()) {
+            format!("{value:.4}")
+        } else {
+            quote::number(value)
+        }
+    };
+    let outside = fitted_region(&model)
+        .filter(|region| !region.contains(&point))
+        .map(|region| {
+            format!(
+                "the pose is {} outside the region {name} was fitted in (source frame, x {}..{}, \
+                 y {}..{}, z {}..{}): the {} model extrapolates there; its error is unknown",
+                short(region.distance_outside(&point)),
+                short(region.min.x),
+                short(region.max.x),
+                short(region.min.y),
+                short(region.max.y),
+                short(region.min.z),
+                short(region.max.z),
+                model.kind()
+            )
+        });
+    Ok((mapped, outside))
 }
 
 /// A pose error with the field named by its 1-based position and its name in the
