@@ -218,9 +218,18 @@ fn chordal_and_elementwise_differ_on_rotated_inputs() {
             .unwrap()
             > 0.1
     );
-    assert_eq!(
-        raw["diagnostics"]["warnings"].as_array().unwrap().len(),
-        1,
+    // The defect, and the inputs 40° apart (issue 16): two warnings.
+    let warnings = raw["diagnostics"]["warnings"].as_array().unwrap();
+    assert_eq!(warnings.len(), 2, "{raw}");
+    assert!(
+        warnings[0]
+            .as_str()
+            .unwrap()
+            .contains("not a rigid transform"),
+        "{raw}"
+    );
+    assert!(
+        warnings[1].as_str().unwrap().contains("40.0 deg apart"),
         "{raw}"
     );
     // The spread is the half angle.
