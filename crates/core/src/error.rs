@@ -270,6 +270,26 @@ pub enum RegistrationError {
         best: Box<Registration>,
     },
 
+    /// The positive weights span more than the method's solver resolves: the
+    /// lightest pairs would have no effect on its numerical optimum, although
+    /// they do on the exact one (the cone-program methods, whose solver works to
+    /// a relative tolerance).
+    #[error(
+        "the weights span a factor {ratio:e} (pair {heaviest} to pair {lightest}), beyond the \
+         {limit:e} this method resolves: the lighter pairs would be ignored; bring the weights \
+         closer, switch pairs off with weight 0, or use kabsch, whose fit takes any weights"
+    )]
+    WeightRange {
+        /// The 0-based index of the heaviest pair.
+        heaviest: usize,
+        /// The 0-based index of the lightest pair of positive weight.
+        lightest: usize,
+        /// Their weights' ratio.
+        ratio: f64,
+        /// The largest ratio the method accepts.
+        limit: f64,
+    },
+
     /// A method's parameter is out of range, or a parameter name is unknown.
     #[error("invalid parameter `{name}`: {reason}")]
     InvalidParameter {

@@ -7,6 +7,7 @@ use crate::fit::Fit;
 use crate::moments::PairMoments;
 use crate::problem::Problem;
 use crate::registration::Registration;
+use crate::scaling::{ProblemScale, ScaledProblem, shape_weights, with_other_weights};
 
 /// A registration method: estimates `target_from_source` from point pairs.
 ///
@@ -81,6 +82,16 @@ pub trait Estimator: Send + Sync + std::fmt::Debug {
         PrefitPolicy::Strict
     }
 
+    /// Whether the result is independent of the length unit: multiplying every
+    /// coordinate by `s` multiplies the translation and the residuals by `s` and
+    /// changes nothing else (the method has no parameter in length units, such
+    /// as a threshold). [`estimate`](Self::estimate) then computes in scaled
+    /// coordinates ([`crate::scaling`]) when the spread is far from 1;
+    /// otherwise only the weights are scaled. `false` unless a method says so.
+    fn unit_free(&self) -> bool {
+        false
+    }
+
     /// Validates the problem and fits: the cheap path (see the trait docs).
     ///
     /// # Errors
@@ -99,6 +110,10 @@ pub trait Estimator: Send + Sync + std::fmt::Debug {
 /// The rich estimate from a method's [`fit`](Estimator::fit): the one sequence
 /// every method shares.
 ///
+/// 0. A problem whose spread or weights lie far from 1 is scaled by powers of
+///    two first ([`crate::scaling`]), and the registration scaled back; one
+///    whose spread lies outside [`SUPPORTED_SPREAD`](crate::scaling::SUPPORTED_SPREAD)
+///    is [`RegistrationError::OutOfRange`].
 /// 1. Fit. On a fit error the input checks and the pre-fit diagnostics speak first
 ///    (a degenerate set is reported as such, not as whatever the fit made of it).
 /// 2. The pre-fit [`Diagnostics`] of the method's [`PrefitPolicy`], on the fit's
@@ -114,26 +129,58 @@ pub fn estimate_by_fit<E: Estimator + ?Sized>(
     estimator: &E,
     problem: &Problem<'_>,
 ) -> Result<Registration, RegistrationError> {
+    // Scaled coordinates (crate::scaling): the whole estimate, diagnostics
+    // included, runs on the problem scaled by powers of two when its spread or
+    // weights are far from 1, and comes back in the caller's unit; a problem in
+    // the comfortable range runs as given.
+    let scale = ProblemScale::of(problem, estimator.unit_free());
+    if scale.comfortable {
+        return estimate_as_given(estimator, problem);
+    }
+    problem.validate(estimator.min_pairs())?;
+    scale.check_range()?;
+    if scale.is_identity() {
+        return estimate_as_given(estimator, problem);
+    }
+    let scaled = ScaledProblem::new(problem, scale);
+    estimate_as_given(estimator, &scaled.problem(problem))
+        .map(|registration| scale.restore_registration(registration))
+        .map_err(|error| scale.restore_error(error))
+}
+
+/// [`estimate_by_fit`] on the problem as given, unscaled.
+fn estimate_as_given<E: Estimator + ?Sized>(
+    estimator: &E,
+    problem: &Problem<'_>,
+) -> Result<Registration, RegistrationError> {
     let scale_model = if estimator.estimates_scale() {
         ScaleModel::Similarity
     } else {
         ScaleModel::Rigid
     };
     let policy = estimator.prefit_policy();
+    // The shape checks judge weights of wildly different sizes floored
+    // (crate::scaling::shape_weights): one weight of 1e300 among ones does not
+    // make the others' points look coincident.
+    let floored = problem.weights().and_then(shape_weights);
+    let floored_problem = floored
+        .as_deref()
+        .map(|weights| with_other_weights(problem, weights));
+    let judged = floored_problem.as_ref().unwrap_or(problem);
     let fit = match estimator.fit(problem) {
         Ok(fit) => fit,
         Err(error) => {
             problem.validate(estimator.min_pairs())?;
-            let moments = PairMoments::accumulate(problem.pairs(), problem.weights());
-            Diagnostics::prefit_as(problem, &moments, scale_model, policy)?;
+            let moments = PairMoments::accumulate(judged.pairs(), judged.weights());
+            Diagnostics::prefit_as(judged, &moments, scale_model, policy)?;
             return Err(error);
         }
     };
     let moments = match fit.moments {
-        Some(moments) => moments,
-        None => PairMoments::accumulate(problem.pairs(), problem.weights()),
+        Some(moments) if floored.is_none() => moments,
+        _ => PairMoments::accumulate(judged.pairs(), judged.weights()),
     };
-    let diagnostics = Diagnostics::prefit_as(problem, &moments, scale_model, policy)?;
+    let diagnostics = Diagnostics::prefit_as(judged, &moments, scale_model, policy)?;
     let registration = Registration::from_fit(estimator.name(), fit, problem, diagnostics);
     match registration.report.iteration() {
         Some(report) if !report.termination.converged() => Err(RegistrationError::NotConverged {

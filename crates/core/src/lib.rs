@@ -88,6 +88,7 @@ pub mod problem;
 pub mod reflection;
 pub mod registration;
 pub mod registration_file;
+pub mod scaling;
 pub mod select;
 #[cfg(feature = "testkit")]
 pub mod testkit;

@@ -73,7 +73,10 @@ impl PairMoments {
     /// The reference points [`accumulate`](Self::accumulate) uses: the first pair
     /// that takes part in the fit — the first of positive weight when `weights`
     /// is given, the first pair otherwise, and the first pair when no weight is
-    /// positive (the origin when there is no pair).
+    /// positive (the origin when there is no pair). Among weights of very
+    /// different sizes, the first pair counts only when its weight is at least
+    /// [`REFERENCE_WEIGHT_FRACTION`] of the largest: otherwise the first pair
+    /// that heavy is the reference (see there).
     ///
     /// The sums are taken about this point so that coordinates far from the
     /// origin keep their digits; a reference far from the points that count
@@ -113,10 +116,7 @@ impl PairMoments {
         pairs: &'a [PointPair],
         weights: Option<&[f64]>,
     ) -> &'a PointPair {
-        // Nearly always the first weight: one comparison.
-        let first_counted = weights
-            .and_then(|weights| weights.iter().position(|&w| w > 0.0))
-            .unwrap_or(0);
+        let first_counted = weights.and_then(first_weighty).unwrap_or(0);
         pairs
             .get(first_counted)
             .or(pairs.first())
@@ -230,13 +230,37 @@ impl PairMoments {
     }
 }
 
-/// The running sums in plain scalars (what the compiler keeps in registers).
+/// The smallest weight, as a fraction of the largest (2⁻²⁰, about 1e-6), of a
+/// pair the sums may be taken about.
+///
+/// The one-pass scatter `Σ w d dᵀ − (Σ w d)(Σ w d)ᵀ / W` cancels terms of the
+/// size of `W |c − r|²`, for the distance of the weighted centroid `c` from
+/// the reference `r`. One weight of 1e300 among ones puts the centroid on its
+/// pair: about a light first pair, the cancellation would swallow the whole
+/// scatter of the light pairs; about the heavy pair it is exact. With weights
+/// within this fraction of each other (every ordinary case) the reference is
+/// the first pair of positive weight, as it always was.
+pub const REFERENCE_WEIGHT_FRACTION: f64 = 1.0 / 1_048_576.0;
+
+/// The index of the first weight at least [`REFERENCE_WEIGHT_FRACTION`] of
+/// the largest (`None` when no weight is positive). Nearly always the first
+/// weight, after one pass for the largest.
+fn first_weighty(weights: &[f64]) -> Option<usize> {
+    let largest = weights.iter().fold(0.0_f64, |a, &w| a.max(w));
+    if !(largest > 0.0) {
+        return weights.iter().position(|&w| w > 0.0);
+    }
+    let floor = largest * REFERENCE_WEIGHT_FRACTION;
+    weights.iter().position(|&w| w > 0.0 && w >= floor)
+}
+
 /// The pair at the origin, the reference of an empty input.
 static ORIGIN_PAIR: PointPair = PointPair {
     source: Point3::new(0.0, 0.0, 0.0),
     target: Point3::new(0.0, 0.0, 0.0),
 };
 
+/// The running sums in plain scalars (what the compiler keeps in registers).
 #[derive(Default)]
 struct RawSums {
     w: f64,

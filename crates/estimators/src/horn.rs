@@ -29,6 +29,7 @@
 //! mirrored frame, a flipped axis), [`Horn::estimate`] still says so
 //! ([`ReflectionReport::check`] on the cross-covariance), like the SVD methods.
 
+use framereg_core::scaling::fit_in_scaled_coordinates;
 use nalgebra::{Quaternion, SymmetricEigen};
 use serde::{Deserialize, Serialize};
 
@@ -90,11 +91,17 @@ impl Estimator for Horn {
     /// Those of [`Problem::validate`], and [`RegistrationError::NonFinite`] naming
     /// the largest value should the products of finite coordinates overflow (the
     /// pre-fit checks of `estimate` report that first, as out of range).
+    fn unit_free(&self) -> bool {
+        true
+    }
+
     fn fit(&self, problem: &Problem<'_>) -> Result<Fit, RegistrationError> {
-        problem.validate(self.min_pairs())?;
-        let moments = PairMoments::accumulate(problem.pairs(), problem.weights());
-        let fit = fit_moments(&moments).ok_or_else(|| overflow(problem))?;
-        Ok(fit.with_moments(moments))
+        fit_in_scaled_coordinates(problem, self.min_pairs(), true, |problem| {
+            problem.validate(self.min_pairs())?;
+            let moments = PairMoments::accumulate(problem.pairs(), problem.weights());
+            let fit = fit_moments(&moments).ok_or_else(|| overflow(problem))?;
+            Ok(fit.with_moments(moments))
+        })
     }
 }
 

@@ -34,6 +34,7 @@
 //! `benches/estimators.rs`; the README states the current ratios, `BENCHMARKS.md`
 //! the runs).
 
+use framereg_core::scaling::fit_in_scaled_coordinates;
 use framereg_core::{
     Estimator, Fit, Isometry3, PairMoments, Point3, PointPair, Problem, RegistrationError,
     Translation3,
@@ -111,10 +112,19 @@ impl Estimator for Kabsch {
         3
     }
 
+    fn unit_free(&self) -> bool {
+        true
+    }
+
+    /// In scaled coordinates ([`framereg_core::scaling`]) when the spread or the
+    /// weights are far from 1.
     fn fit(&self, problem: &Problem<'_>) -> Result<Fit, RegistrationError> {
-        problem.validate(self.min_pairs())?;
-        let moments = accumulate_moments_with(problem.pairs(), problem.weights(), self.parallelism);
-        Ok(fit_moments(&moments).to_fit().with_moments(moments))
+        fit_in_scaled_coordinates(problem, self.min_pairs(), true, |problem| {
+            problem.validate(self.min_pairs())?;
+            let moments =
+                accumulate_moments_with(problem.pairs(), problem.weights(), self.parallelism);
+            Ok(fit_moments(&moments).to_fit().with_moments(moments))
+        })
     }
 }
 

@@ -71,6 +71,7 @@
 //! 3×3 eigenvalue problems and the rigid-consistency check), computes a residual
 //! per pair, and with more than three pairs an SVD for the reflection check.
 
+use framereg_core::scaling::fit_in_scaled_coordinates;
 use serde::{Deserialize, Serialize};
 
 use framereg_core::diagnostics::Warning;
@@ -286,56 +287,62 @@ impl Estimator for ThreePoint {
     /// [`RegistrationError::Degenerate`] naming the frame and the triple's pairs
     /// when the chosen triple is coincident or collinear even though the whole set
     /// is not.
-    fn fit(&self, problem: &Problem<'_>) -> Result<Fit, RegistrationError> {
-        problem.validate(self.min_pairs())?;
-        let pairs = problem.pairs();
-        let usable = (0..pairs.len())
-            .filter(|&i| problem.weight(i) > 0.0)
-            .count();
-        let indices = self
-            .triple
-            .select(problem)
-            .ok_or(RegistrationError::TooFewPairs {
-                required: 3,
-                got: usable,
-            })?;
-        let source = indices.map(|i| pairs[i].source);
-        let target = indices.map(|i| pairs[i].target);
-        let solution = solve(source, target).map_err(|error| match error {
-            RegistrationError::Degenerate {
-                frame, kind, ratio, ..
-            } => RegistrationError::Degenerate {
-                frame,
-                kind,
-                ratio,
-                triple: Some(indices),
-            },
-            other => other,
-        })?;
+    fn unit_free(&self) -> bool {
+        true
+    }
 
-        let mut fit = Fit::new(solution.target_from_source, 1.0).with_report(
-            MethodReport::ThreePoint(TriangleGeometry::of(indices, source)),
-        );
-        // The whole set may be well spread while the triple is not: say so (once:
-        // the rich estimate drops this when the pre-fit checks already warned).
-        let ratios = [
-            (Frame::Source, solution.source.collinearity_ratio()),
-            (Frame::Target, solution.target.collinearity_ratio()),
-        ];
-        for (frame, ratio) in ratios {
-            if ratio < NEARLY_COLLINEAR_RATIO {
-                fit = fit.with_warning(Warning::NearlyCollinear { frame, ratio });
+    fn fit(&self, problem: &Problem<'_>) -> Result<Fit, RegistrationError> {
+        fit_in_scaled_coordinates(problem, self.min_pairs(), true, |problem| {
+            problem.validate(self.min_pairs())?;
+            let pairs = problem.pairs();
+            let usable = (0..pairs.len())
+                .filter(|&i| problem.weight(i) > 0.0)
+                .count();
+            let indices = self
+                .triple
+                .select(problem)
+                .ok_or(RegistrationError::TooFewPairs {
+                    required: 3,
+                    got: usable,
+                })?;
+            let source = indices.map(|i| pairs[i].source);
+            let target = indices.map(|i| pairs[i].target);
+            let solution = solve(source, target).map_err(|error| match error {
+                RegistrationError::Degenerate {
+                    frame, kind, ratio, ..
+                } => RegistrationError::Degenerate {
+                    frame,
+                    kind,
+                    ratio,
+                    triple: Some(indices),
+                },
+                other => other,
+            })?;
+
+            let mut fit = Fit::new(solution.target_from_source, 1.0).with_report(
+                MethodReport::ThreePoint(TriangleGeometry::of(indices, source)),
+            );
+            // The whole set may be well spread while the triple is not: say so (once:
+            // the rich estimate drops this when the pre-fit checks already warned).
+            let ratios = [
+                (Frame::Source, solution.source.collinearity_ratio()),
+                (Frame::Target, solution.target.collinearity_ratio()),
+            ];
+            for (frame, ratio) in ratios {
+                if ratio < NEARLY_COLLINEAR_RATIO {
+                    fit = fit.with_warning(Warning::NearlyCollinear { frame, ratio });
+                }
             }
-        }
-        // The pairs beyond the triple only verify it; a least-squares fit of all
-        // of them that wants a reflection points at a mirrored frame.
-        if usable > 3 {
-            let moments = PairMoments::accumulate(pairs, problem.weights());
-            fit = fit
-                .with_reflection(ReflectionReport::check(&moments.cross_covariance()))
-                .with_moments(moments);
-        }
-        Ok(fit)
+            // The pairs beyond the triple only verify it; a least-squares fit of all
+            // of them that wants a reflection points at a mirrored frame.
+            if usable > 3 {
+                let moments = PairMoments::accumulate(pairs, problem.weights());
+                fit = fit
+                    .with_reflection(ReflectionReport::check(&moments.cross_covariance()))
+                    .with_moments(moments);
+            }
+            Ok(fit)
+        })
     }
 }
 
@@ -355,7 +362,11 @@ impl Estimator for ThreePoint {
 ///   [`Diagnostics::prefit`](framereg_core::Diagnostics::prefit) applies to a whole
 ///   point set, here on the three points: σ₂/σ₁ of the centred triangle below
 ///   [`COLLINEAR_RATIO`], or its RMS spread below [`COINCIDENT_RATIO`] of its
-///   distance from the origin.
+///   distance from the origin;
+/// - [`RegistrationError::OutOfRange`] naming the frame when its edges lie
+///   outside [`SUPPORTED_SPREAD`](framereg_core::scaling::SUPPORTED_SPREAD)
+///   (about 1e-154 to 1e154). Inside it the solve is exact at any size: the
+///   edges are scaled by a power of two first.
 ///
 /// ```
 /// use framereg_core::{Isometry3, Point3, Vector3};
@@ -502,9 +513,15 @@ impl Triangle {
             return Err(RegistrationError::NonFinite { index, field });
         }
         let [p1, p2, p3] = points;
-        let v1 = p2 - p1; // Eq. 1
-        let v2 = p3 - p1; // Eq. 2
-        let v3 = p3 - p2;
+        // The figures below are fourth powers of the edges (`‖v1 × v2‖²`): edges
+        // beyond about 1e±75 would underflow or overflow them, so they are taken
+        // on edges scaled by a power of two into a comfortable range
+        // ([`comfortable_scale`](framereg_core::scaling::comfortable_scale)); the test is scale-free and so are the axes.
+        // Inside that range the scale is exactly 1: nothing changes.
+        let scale = framereg_core::scaling::comfortable_scale(&[p2 - p1, p3 - p1]);
+        let v1 = (p2 - p1) * scale; // Eq. 1
+        let v2 = (p3 - p1) * scale; // Eq. 2
+        let v3 = (p3 - p2) * scale;
         let normal = v1.cross(&v2);
         let triangle = Self {
             v1,
@@ -522,13 +539,23 @@ impl Triangle {
         // Coincident: RMS spread ≤ COINCIDENT_RATIO · distance of the centroid from
         // the origin, compared squared.
         let spread_squared = triangle.trace / 3.0;
-        let distance_squared = ((p1.coords + p2.coords + p3.coords) / 3.0).norm_squared();
+        let distance_squared =
+            ((p1.coords * scale + p2.coords * scale + p3.coords * scale) / 3.0).norm_squared();
         if spread_squared == 0.0 {
             return Err(degenerate(Degeneracy::Coincident, 0.0));
         }
         if spread_squared <= COINCIDENT_RATIO * COINCIDENT_RATIO * distance_squared {
             let ratio = (spread_squared / distance_squared).sqrt();
             return Err(degenerate(Degeneracy::Coincident, ratio));
+        }
+        // Outside the supported spreads (framereg_core::scaling::SUPPORTED_SPREAD)
+        // the answer is the typed error, as for a whole point set.
+        let extent = [p2 - p1, p3 - p1]
+            .iter()
+            .flat_map(|edge| edge.iter())
+            .fold(0.0_f64, |largest, c| largest.max(c.abs()));
+        if !framereg_core::scaling::SUPPORTED_SPREAD.contains(&extent) {
+            return Err(RegistrationError::OutOfRange { frame, extent });
         }
         // Collinear: σ₂/σ₁ < COLLINEAR_RATIO. As λ₁ ≤ T, σ₂/σ₁ ≥ √P/T, so most
         // triangles pass without the square roots. Sums that overflowed (coordinates

@@ -26,6 +26,7 @@
 //! The map is `target = scale · R · source + t` with `target_from_source = (R, t)`
 //! and `scale = c` ([`Registration::similarity`](framereg_core::Registration::similarity)).
 
+use framereg_core::scaling::fit_in_scaled_coordinates;
 use framereg_core::{
     Estimator, Fit, Isometry3, PairMoments, Point3, PointPair, Problem, RegistrationError,
     Translation3,
@@ -108,13 +109,22 @@ impl Estimator for Umeyama {
         true
     }
 
+    fn unit_free(&self) -> bool {
+        true
+    }
+
+    /// In scaled coordinates ([`framereg_core::scaling`]) when the spread or the
+    /// weights are far from 1.
     fn fit(&self, problem: &Problem<'_>) -> Result<Fit, RegistrationError> {
-        problem.validate(self.min_pairs())?;
-        let moments = accumulate_moments_with(problem.pairs(), problem.weights(), self.parallelism);
-        let fit = fit_moments(&moments);
-        Ok(Fit::new(fit.target_from_source, fit.scale)
-            .with_rotation_figures(fit.rotation.singular_values, fit.rotation.reflection())
-            .with_moments(moments))
+        fit_in_scaled_coordinates(problem, self.min_pairs(), true, |problem| {
+            problem.validate(self.min_pairs())?;
+            let moments =
+                accumulate_moments_with(problem.pairs(), problem.weights(), self.parallelism);
+            let fit = fit_moments(&moments);
+            Ok(Fit::new(fit.target_from_source, fit.scale)
+                .with_rotation_figures(fit.rotation.singular_values, fit.rotation.reflection())
+                .with_moments(moments))
+        })
     }
 }
 

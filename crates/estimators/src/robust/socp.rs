@@ -589,6 +589,31 @@ pub(crate) struct Refined {
     pub source_spread: f64,
 }
 
+/// The largest ratio of positive weights the cone-program methods accept. The
+/// solver works to a relative tolerance (about 1e-8): a pair lighter than
+/// that fraction of the heaviest would not move its optimum.
+pub const WEIGHT_RATIO_LIMIT: f64 = 1e8;
+
+/// [`RegistrationError::WeightRange`](framereg_core::RegistrationError::WeightRange)
+/// when the positive weights span more than [`WEIGHT_RATIO_LIMIT`].
+fn check_weight_range(weights: &[f64]) -> Result<(), framereg_core::RegistrationError> {
+    let positive = || weights.iter().enumerate().filter(|(_, w)| **w > 0.0);
+    let heaviest = positive().max_by(|a, b| a.1.total_cmp(b.1));
+    let lightest = positive().min_by(|a, b| a.1.total_cmp(b.1));
+    if let (Some((heaviest, &high)), Some((lightest, &low))) = (heaviest, lightest) {
+        let ratio = high / low;
+        if ratio > WEIGHT_RATIO_LIMIT {
+            return Err(framereg_core::RegistrationError::WeightRange {
+                heaviest,
+                lightest,
+                ratio,
+                limit: WEIGHT_RATIO_LIMIT,
+            });
+        }
+    }
+    Ok(())
+}
+
 /// Validates `problem`, starts from Kabsch and runs [`refine`] for `objective`.
 pub(crate) fn refine_problem(
     problem: &framereg_core::Problem<'_>,
@@ -602,6 +627,9 @@ pub(crate) fn refine_problem(
 
     problem.validate(min_pairs)?;
     let (pairs, weights) = (problem.pairs(), problem.weights());
+    if let Some(weights) = weights {
+        check_weight_range(weights)?;
+    }
     let moments = accumulate_moments_with(pairs, weights, Parallelism::Auto);
     let start = fit_moments(&moments);
     let outcome = refine(
