@@ -11,7 +11,7 @@ use framereg_fusion::FusionModel;
 
 use super::args::ConventionArg;
 use super::csv_input::display_name;
-use super::error::CliError;
+use super::error::{CliError, Location};
 use super::json_input::read_json;
 use super::output::{print, to_json};
 use super::registration_file::load;
@@ -139,6 +139,26 @@ pub fn run(args: &ConvertArgs) -> Result<(), CliError> {
         }
     };
     let mapped = Pose::from_isometry(mapped);
+    let values = mapped.to_values(convention);
+    if let Some(index) = values.iter().position(|v| !v.is_finite()) {
+        let mapping = match (&args.registration, &args.model) {
+            (Some(path), _) => format!("the registration {}", display_name(path)),
+            (_, Some(path)) => format!("the model {}", display_name(path)),
+            _ => "the mapping".to_string(),
+        };
+        return Err(CliError::Failed(format!(
+            "--pose {:?}: the converted pose is not finite ({} = {}): {mapping} applied to this \
+             pose overflows the range of the numbers (about 1.8e308); check the pose's \
+             values and the registration's scale and translation",
+            args.pose,
+            convention
+                .field_names()
+                .get(index)
+                .copied()
+                .unwrap_or("a value"),
+            values[index]
+        )));
+    }
     if args.json {
         let json = ConvertJson {
             convention,
@@ -148,7 +168,6 @@ pub fn run(args: &ConvertArgs) -> Result<(), CliError> {
         };
         print(&to_json(&json)?)
     } else {
-        let values = mapped.to_values(convention);
         print(&format!(
             "{}\n",
             pose_values(&values, args.decimals.map(usize::from))
@@ -160,6 +179,12 @@ pub fn run(args: &ConvertArgs) -> Result<(), CliError> {
 fn map_through_model(path: &Path, pose: &Isometry3, inverse: bool) -> Result<Isometry3, CliError> {
     let name = display_name(path);
     let model: FusionModel = read_json(path, "a fusion model file")?;
+    model.check_rotations().map_err(|error| {
+        CliError::input(
+            Location::file(&name),
+            format!("not a usable fusion model: {error}"),
+        )
+    })?;
     if inverse {
         model.inverse_map_pose(pose).ok_or_else(|| {
             CliError::Failed(format!(

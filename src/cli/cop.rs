@@ -21,7 +21,7 @@ use framereg_acquire::wrench::{WrenchSample, parse_wrench_csv};
 use super::args::{ConventionArg, parse_positive};
 use super::convert::describe_pose_error;
 use super::csv_input::{display_name, read_text};
-use super::error::CliError;
+use super::error::{CliError, Location};
 use super::output::{print, to_json, warn, warnings_section};
 use super::registration_file::RigidTransform;
 use super::report::{Table, fixed, pose_values, rounded};
@@ -239,6 +239,33 @@ pub fn run(args: &CopArgs) -> Result<(), CliError> {
     let outcomes = estimator
         .estimate_all(&samples)
         .map_err(|e| explain(e, &name, &samples, &estimator))?;
+
+    // A located contact must have a finite point and covariance: forces or
+    // moments near the top of the number range can overflow the fit.
+    if let Some((outcome, estimate)) = outcomes.iter().find_map(|o| match &o.result {
+        Ok(estimate)
+            if !(estimate.fit.point.iter().all(|c| c.is_finite())
+                && estimate.fit.covariance.iter().all(|c| c.is_finite())) =>
+        {
+            Some((o, estimate))
+        }
+        _ => None,
+    }) {
+        return Err(CliError::input(
+            Location::file(&name),
+            format!(
+                "{}: the contact point computed from its samples is not finite (point {:?}): \
+                 the forces and moments overflow the range of the numbers (about 1.8e308) in \
+                 the fit; check the log's values and units",
+                describe_contact(outcome),
+                [
+                    estimate.fit.point.x,
+                    estimate.fit.point.y,
+                    estimate.fit.point.z
+                ],
+            ),
+        ));
+    }
 
     let located = outcomes.iter().filter(|o| o.result.is_ok()).count();
     if located == 0 {

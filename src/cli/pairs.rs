@@ -16,7 +16,7 @@ use framereg_acquire::tool_pose::{
 
 use super::args::ConventionArg;
 use super::csv_input::{PAIR_COLUMNS, display_name, read_text};
-use super::error::CliError;
+use super::error::{CliError, Location};
 use super::output::{check_files, print, to_json, warn, warnings_section, write_atomically};
 use super::report::{Table, fixed, pose_values};
 
@@ -174,6 +174,34 @@ pub fn run(args: &PairsArgs) -> Result<(), CliError> {
     let tcp = args.tcp.unwrap_or_else(Vector3::zeros);
     let pairs = pair_tool_points(&robot, &world, &tcp)
         .map_err(|e| CliError::acquire_in(&format!("{robot_name} and {world_name}"), e))?;
+
+    if let Some(bad) = pairs
+        .pairs
+        .iter()
+        .find(|p| !(p.pair.source.iter().chain(p.pair.target.iter())).all(|c| c.is_finite()))
+    {
+        let (file, line) = match (bad.robot_line, bad.world_line) {
+            (Some(line), _) if !bad.pair.source.iter().all(|c| c.is_finite()) => {
+                (&robot_name, Some(line))
+            }
+            (_, Some(line)) => (&world_name, Some(line)),
+            (line, None) => (&robot_name, line),
+        };
+        let location = match line {
+            Some(line) => Location::line(file, line),
+            None => Location::file(file),
+        };
+        return Err(CliError::input(
+            location,
+            format!(
+                "the pair computed from this line is not finite (tool point {:?}, world point \
+                 {:?}): its values overflow the range of the numbers (about 1.8e308) once \
+                 combined with the pose and --tcp; no pair file was written",
+                [bad.pair.source.x, bad.pair.source.y, bad.pair.source.z],
+                [bad.pair.target.x, bad.pair.target.y, bad.pair.target.z],
+            ),
+        ));
+    }
 
     let mut warnings = Vec::new();
     if let Some(warning) = header_warning(&robot_text, convention, &robot_name) {

@@ -70,6 +70,7 @@ pub mod error;
 pub mod field;
 pub mod local;
 pub mod model;
+pub mod model_check;
 pub mod points;
 pub mod projection;
 pub mod se3;

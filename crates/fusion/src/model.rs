@@ -54,10 +54,13 @@ impl FusionModel {
     ///
     /// # Errors
     /// [`FusionError::InvalidParameter`] with serde_json's message (which names the
-    /// line and column).
+    /// line and column), or naming a rotation that is not a unit quaternion
+    /// ([`check_rotations`](Self::check_rotations)).
     pub fn from_json(text: &str) -> Result<Self, FusionError> {
-        serde_json::from_str(text)
-            .map_err(|e| FusionError::invalid_parameter("model", e.to_string()))
+        let model: Self = serde_json::from_str(text)
+            .map_err(|e| FusionError::invalid_parameter("model", e.to_string()))?;
+        model.check_rotations()?;
+        Ok(model)
     }
 
     /// The kind's tag, as written in `"kind"`.

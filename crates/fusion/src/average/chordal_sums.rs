@@ -14,7 +14,7 @@
 use framereg_core::{Matrix3, UnitQuaternion, Vector3};
 
 use super::Sample;
-use super::prepared::{check_sample, check_weights, total_weight};
+use super::prepared::{check_sample, check_weights, total_weight, weight_scale};
 use crate::error::FusionError;
 
 /// The validated input's weighted sums.
@@ -26,7 +26,8 @@ pub(crate) struct ChordalSums {
     pub translation: Vector3,
     /// `exp(Σ ŵₖ ln sₖ)`, exactly 1 when every kept input is rigid.
     pub scale: f64,
-    /// `Σ wₖ`, the divisor of the weights.
+    /// `Σ c wₖ`, the divisor of the weights (`c` a power of two that keeps the
+    /// sum finite, 1 for ordinary weights; see `prepared::weight_scale`).
     pub total_weight: f64,
 }
 
@@ -41,7 +42,10 @@ impl ChordalSums {
                 let uniform = 1.0 / total;
                 accumulate(samples, |_| 1.0, |_| uniform)?
             }
-            Some(weights) => accumulate(samples, |k| weights[k], |k| weights[k] / total)?,
+            Some(weights) => {
+                let scale = weight_scale(Some(weights));
+                accumulate(samples, |k| weights[k], |k| weights[k] * scale / total)?
+            }
         };
         if total == 0.0 {
             return Err(FusionError::AllWeightsZero {

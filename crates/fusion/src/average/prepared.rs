@@ -44,6 +44,7 @@ impl Prepared {
             indices: Vec::with_capacity(samples.len()),
             all_rigid: true,
         };
+        let scale = weight_scale(weights);
         let mut total = 0.0;
         for (index, sample) in samples.iter().enumerate() {
             let transform = checked_transform(sample, index)?;
@@ -51,7 +52,7 @@ impl Prepared {
             if weight == 0.0 {
                 continue;
             }
-            total += weight;
+            total += weight * scale;
             prepared.all_rigid &= sample.scale == 1.0;
             prepared.transforms.push(transform);
             prepared.scales.push(sample.scale);
@@ -63,7 +64,11 @@ impl Prepared {
                 inputs: samples.len(),
             });
         }
-        prepared.weights = prepared.raw_weights.iter().map(|w| w / total).collect();
+        prepared.weights = prepared
+            .raw_weights
+            .iter()
+            .map(|w| w * scale / total)
+            .collect();
         Ok(prepared)
     }
 
@@ -190,12 +195,33 @@ pub(crate) fn check_weights(
     Ok(())
 }
 
-/// `Σ wₖ` in input order (the number of samples when unweighted): the divisor of
-/// the normalised weights `ŵₖ = wₖ / Σ w`.
+/// `Σ c wₖ` in input order (the number of samples when unweighted), with `c`
+/// the [`weight_scale`]: the divisor of the normalised weights
+/// `ŵₖ = c wₖ / Σ c w`.
 pub(crate) fn total_weight(samples: &[Sample], weights: Option<&[f64]>) -> f64 {
+    let scale = weight_scale(weights);
     weights.map_or(samples.len() as f64, |w| {
-        w.iter().fold(0.0, |sum, w| sum + w)
+        w.iter().fold(0.0, |sum, w| sum + w * scale)
     })
+}
+
+/// The power of two `c` the weights are multiplied by before they are summed:
+/// exactly 1 when the largest lies in
+/// [`COMFORTABLE`](framereg_core::scaling::COMFORTABLE) (or there are none),
+/// otherwise the one that brings it near 1, so that two weights of 1e308 do not
+/// sum to infinity (and normalise to 0), nor uniform weights of 1e-320 lose
+/// their digits. A uniform factor changes no normalised weight `ŵₖ`.
+pub(crate) fn weight_scale(weights: Option<&[f64]>) -> f64 {
+    let Some(weights) = weights else {
+        return 1.0;
+    };
+    let largest = weights.iter().fold(0.0_f64, |a, &w| a.max(w));
+    if !(largest > 0.0 && largest.is_finite())
+        || framereg_core::scaling::COMFORTABLE.contains(&largest)
+    {
+        return 1.0;
+    }
+    framereg_core::scaling::power_of_two_reciprocal(largest)
 }
 
 /// The rotation matrix of a unit quaternion.

@@ -21,7 +21,7 @@ use nalgebra::Quaternion;
 
 use super::Sample;
 use super::atan2::atan2_first_quadrant;
-use super::prepared::{check_sample, check_weights, total_weight};
+use super::prepared::{check_sample, check_weights, total_weight, weight_scale};
 use super::sample::Spread;
 use crate::error::FusionError;
 
@@ -176,7 +176,8 @@ pub fn spread(
     Ok(spread_of_samples(samples, weights, total, about))
 }
 
-/// The spread of validated `samples` with total weight `total` about `about`.
+/// The spread of validated `samples` with total weight `total` (as
+/// [`total_weight`] sums it) about `about`.
 pub(crate) fn spread_of_samples(
     samples: &[Sample],
     weights: Option<&[f64]>,
@@ -193,9 +194,12 @@ pub(crate) fn spread_of_samples(
             let uniform = 1.0 / total;
             spread_about(about, samples, |_, sample| input(sample, uniform))
         }
-        Some(weights) => spread_about(about, samples, |k, sample| {
-            input(sample, weights[k] / total)
-        }),
+        Some(weights) => {
+            let scale = weight_scale(Some(weights));
+            spread_about(about, samples, |k, sample| {
+                input(sample, weights[k] * scale / total)
+            })
+        }
     }
 }
 

@@ -205,8 +205,17 @@ impl Averager for WorkspaceMean {
         let c = self.workspace.centroid.coords;
         let s = self.workspace.covariance
             + Matrix3::identity() * (REGULARISATION * self.workspace.covariance.trace());
-        let projection =
-            nearest_rotation(&(a * s)).ok_or_else(|| FusionError::non_finite("mean", 0))?;
+        // polar(A S) is that of A (c S) for any c > 0: a work volume far from 1
+        // in size (1e-150 or 1e150 wide) is projected with S brought near 1 by
+        // a power of two, exactly, so that A S neither underflows nor overflows.
+        let s_near_one = match s.trace() {
+            trace if trace > 0.0 && !framereg_core::scaling::COMFORTABLE.contains(&trace) => {
+                s * framereg_core::scaling::power_of_two_reciprocal(trace)
+            }
+            _ => s,
+        };
+        let projection = nearest_rotation(&(a * s_near_one))
+            .ok_or_else(|| FusionError::non_finite("mean", 0))?;
         let r = rotation_matrix(&projection.rotation);
         let scale = if prepared.all_rigid {
             1.0
