@@ -247,7 +247,7 @@ pub const REFERENCE_WEIGHT_FRACTION: f64 = 1.0 / 1_048_576.0;
 /// weight, after one pass for the largest.
 fn first_weighty(weights: &[f64]) -> Option<usize> {
     let largest = weights.iter().fold(0.0_f64, |a, &w| a.max(w));
-    if !(largest > 0.0) {
+    if largest <= 0.0 {
         return weights.iter().position(|&w| w > 0.0);
     }
     let floor = largest * REFERENCE_WEIGHT_FRACTION;

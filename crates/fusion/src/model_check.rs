@@ -85,7 +85,7 @@ fn check_quaternion(value: &Value, path: &str) -> Result<(), FusionError> {
         ));
     }
     let norm = numbers.iter().map(|x| x * x).sum::<f64>().sqrt();
-    if !((norm - 1.0).abs() <= UNIT_QUATERNION_TOLERANCE) {
+    if !norm.is_finite() || (norm - 1.0).abs() > UNIT_QUATERNION_TOLERANCE {
         return Err(FusionError::invalid_parameter(
             path,
             format!(
