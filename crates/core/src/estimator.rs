@@ -7,7 +7,9 @@ use crate::fit::Fit;
 use crate::moments::PairMoments;
 use crate::problem::Problem;
 use crate::registration::Registration;
-use crate::scaling::{ProblemScale, ScaledProblem, shape_weights, with_other_weights};
+use crate::scaling::{
+    ProblemScale, ScaledProblem, finite_fit_or_error, shape_weights, with_other_weights,
+};
 
 /// A registration method: estimates `target_from_source` from point pairs.
 ///
@@ -167,7 +169,10 @@ fn estimate_as_given<E: Estimator + ?Sized>(
         .as_deref()
         .map(|weights| with_other_weights(problem, weights));
     let judged = floored_problem.as_ref().unwrap_or(problem);
-    let fit = match estimator.fit(problem) {
+    let fit = match estimator
+        .fit(problem)
+        .and_then(|fit| finite_fit_or_error(fit, judged, scale_model))
+    {
         Ok(fit) => fit,
         Err(error) => {
             problem.validate(estimator.min_pairs())?;

@@ -25,7 +25,7 @@
 //! the caller's unit); outside it the answer is
 //! [`RegistrationError::OutOfRange`], naming the frame and its extent.
 
-use crate::diagnostics::{Diagnostics, Warning};
+use crate::diagnostics::{Diagnostics, ScaleModel, Warning};
 use crate::error::{Frame, RegistrationError};
 use crate::fit::{Fit, MethodReport};
 use crate::geometry::PointSetGeometry;
@@ -408,10 +408,12 @@ impl ScaledProblem {
 /// A method's [`fit`](crate::Estimator::fit) in scaled coordinates: `fit` runs
 /// on `problem` itself when it is comfortable, on its [`ScaledProblem`]
 /// otherwise (after [`Problem::validate`] with `min_pairs` and the range
-/// check), and the result comes back in the caller's unit.
+/// check), and the result comes back in the caller's unit. A fit that is not
+/// finite becomes the error that explains it ([`finite_fit_or_error`]).
 ///
 /// # Errors
-/// Those of `fit`, [`Problem::validate`] and [`ProblemScale::check_range`].
+/// Those of `fit`, [`Problem::validate`], [`ProblemScale::check_range`] and
+/// [`finite_fit_or_error`].
 ///
 /// ```
 /// use framereg_core::{Fit, Isometry3, PointPair, Problem};
@@ -436,15 +438,17 @@ pub fn fit_in_scaled_coordinates(
 ) -> Result<Fit, RegistrationError> {
     let scale = ProblemScale::of(problem, lengths);
     if scale.comfortable {
-        return fit(problem);
+        return fit(problem).and_then(|fit| finite_fit_or_error(fit, problem, ScaleModel::Rigid));
     }
     problem.validate(min_pairs)?;
     scale.check_range()?;
     if scale.is_identity() {
-        return fit(problem);
+        return fit(problem).and_then(|fit| finite_fit_or_error(fit, problem, ScaleModel::Rigid));
     }
     let scaled = ScaledProblem::new(problem, scale);
-    fit(&scaled.problem(problem))
+    let scaled_problem = scaled.problem(problem);
+    fit(&scaled_problem)
+        .and_then(|fit| finite_fit_or_error(fit, &scaled_problem, ScaleModel::Rigid))
         .map(|fit| scale.restore_fit(fit))
         .map_err(|error| scale.restore_error(error))
 }
@@ -495,4 +499,56 @@ pub fn with_other_weights<'a>(problem: &Problem<'a>, weights: &'a [f64]) -> Prob
         other = other.with_initial_guess(guess);
     }
     other
+}
+
+/// A fit that is finite as it is, or the typed error that explains why it is
+/// not: the pre-fit checks of `scale_model` first (coincident or collinear
+/// points, spreads out of range), else [`RegistrationError::NonFinite`] naming
+/// the largest coordinate (finite values whose products overflowed). A method's
+/// cheap [`fit`](crate::Estimator::fit) runs no pre-fit check; this turns a NaN
+/// it would return on such input into the error its `estimate` gives.
+///
+/// # Errors
+/// As said, only when `fit` is not finite.
+///
+/// ```
+/// use framereg_core::{Fit, Isometry3, PointPair, Problem, RegistrationError, ScaleModel};
+/// use framereg_core::scaling::finite_fit_or_error;
+/// let same = [PointPair::from_arrays([1.0, 2.0, 3.0], [4.0, 5.0, 6.0]); 4];
+/// let mut nan = Fit::new(Isometry3::identity(), 1.0);
+/// nan.target_from_source.translation.vector.x = f64::NAN;
+/// let error = finite_fit_or_error(nan, &Problem::new(&same), ScaleModel::Rigid).unwrap_err();
+/// assert!(matches!(error, RegistrationError::Degenerate { .. }));
+/// ```
+pub fn finite_fit_or_error(
+    fit: Fit,
+    problem: &Problem<'_>,
+    scale_model: ScaleModel,
+) -> Result<Fit, RegistrationError> {
+    if fit.is_finite() {
+        return Ok(fit);
+    }
+    let moments = PairMoments::accumulate(problem.pairs(), problem.weights());
+    Diagnostics::prefit(problem, &moments, scale_model)?;
+    Err(largest_coordinate_error(problem))
+}
+
+/// [`RegistrationError::NonFinite`] naming the pair and frame of the largest
+/// coordinate (the one whose products overflow first).
+fn largest_coordinate_error(problem: &Problem<'_>) -> RegistrationError {
+    use crate::error::Field;
+    let magnitude = |p: &crate::math::Point3| p.coords.amax();
+    let (index, field) = problem
+        .pairs()
+        .iter()
+        .enumerate()
+        .flat_map(|(i, pair)| {
+            [
+                (i, Field::Source, magnitude(&pair.source)),
+                (i, Field::Target, magnitude(&pair.target)),
+            ]
+        })
+        .max_by(|a, b| a.2.total_cmp(&b.2))
+        .map_or((0, Field::Source), |(i, field, _)| (i, field));
+    RegistrationError::NonFinite { index, field }
 }

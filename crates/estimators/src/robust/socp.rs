@@ -656,6 +656,13 @@ pub(crate) fn refine_problem(
     let fit = Fit::new(outcome.target_from_source, 1.0)
         .with_reflection(start.rotation.reflection())
         .with_moments(moments);
+    // Coincident points, or finite values whose products overflow, give a
+    // fit that is not finite: the typed error instead (found by fuzzing).
+    let fit = framereg_core::scaling::finite_fit_or_error(
+        fit,
+        problem,
+        framereg_core::ScaleModel::Rigid,
+    )?;
     Ok(Refined {
         fit,
         report,

@@ -148,6 +148,55 @@ impl Workspace {
     }
 }
 
+/// The RMS disagreement `√(Σₖ ŵₖ E‖(L − Lₖ) x + (t − tₖ)‖²)` over the work
+/// volume (centroid `c`, covariance `S`):
+/// `E‖…‖² = ‖(L − Lₖ) c + t − tₖ‖² + tr((L − Lₖ) S (L − Lₖ)ᵀ)`. Its squares
+/// are taken on lengths multiplied by a power of two `k` when they would
+/// overflow (a 1e150 disagreement is representable, its square is not), and
+/// the root divided by `k`: exactly the same figure when nothing overflows.
+fn workspace_rms(
+    prepared: &Prepared,
+    linear: &[Matrix3],
+    l: &Matrix3,
+    t: &Vector3,
+    c: &Vector3,
+    covariance: &Matrix3,
+) -> f64 {
+    let cost = |k: f64| {
+        let mut cost = 0.0;
+        for ((lk, tk), w) in linear
+            .iter()
+            .zip(&prepared.transforms)
+            .zip(&prepared.weights)
+        {
+            let d = l - lk;
+            let offset = (d * c + t - tk.translation.vector) * k;
+            cost +=
+                w * (offset.norm_squared() + (d * (covariance * (k * k)) * d.transpose()).trace());
+        }
+        cost.max(0.0).sqrt() / k
+    };
+    let rms = cost(1.0);
+    if rms.is_finite() {
+        return rms;
+    }
+    let largest = linear
+        .iter()
+        .zip(&prepared.transforms)
+        .map(|(lk, tk)| {
+            let d = l - lk;
+            (d * c + t - tk.translation.vector)
+                .amax()
+                .max(d.amax() * covariance.amax().sqrt())
+        })
+        .fold(0.0_f64, f64::max);
+    if largest.is_finite() && largest > 0.0 {
+        cost(framereg_core::scaling::power_of_two_reciprocal(largest))
+    } else {
+        rms
+    }
+}
+
 /// The workspace mean: `R̄ = polar(A S)`, `t̄ = b + (A − R̄) c`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct WorkspaceMean {
@@ -220,7 +269,9 @@ impl Averager for WorkspaceMean {
         let scale = if prepared.all_rigid {
             1.0
         } else {
-            (r.transpose() * a * s).trace() / s.trace()
+            // The same ratio on the normalised S: a scale of 1e150 over a
+            // 1e120-wide volume would overflow the raw product (found by fuzzing).
+            (r.transpose() * a * s_near_one).trace() / s_near_one.trace()
         };
         let t = b + (a - r * scale) * c;
         let mean = Isometry3::from_parts(Translation3::from(t), projection.rotation);
@@ -228,21 +279,9 @@ impl Averager for WorkspaceMean {
         // Σₖ ŵₖ E‖(L − Lₖ) x + (t − tₖ)‖² with E over (c, S):
         // ‖(L − Lₖ) c + t − tₖ‖² + tr((L − Lₖ) S (L − Lₖ)ᵀ).
         let l = r * scale;
-        let mut cost = 0.0;
-        for ((lk, tk), w) in linear
-            .iter()
-            .zip(&prepared.transforms)
-            .zip(&prepared.weights)
-        {
-            let d = l - lk;
-            let offset = d * c + t - tk.translation.vector;
-            cost += w
-                * (offset.norm_squared() + (d * self.workspace.covariance * d.transpose()).trace());
-        }
+        let rms = workspace_rms(&prepared, &linear, &l, &t, &c, &self.workspace.covariance);
         let mut average = prepared.finish(Self::NAME, mean, scale, 0);
-        average
-            .extra
-            .insert("workspace-rms".into(), cost.max(0.0).sqrt());
+        average.extra.insert("workspace-rms".into(), rms);
         if !projection.is_unique() {
             average.warnings.push(Warning::NonUniqueProjection {
                 singular_values: projection.singular_values,

@@ -1,0 +1,39 @@
+//! Inputs the fuzzer (`fuzz/`, target `averagers`) found, kept as ordinary
+//! tests: each once made an averager return a non-finite result.
+//! RELIABILITY.md lists them.
+
+use framereg_core::{Isometry3, Point3, UnitQuaternion, Vector3};
+use framereg_fusion::average::{Averager, Sample, Workspace, WorkspaceMean};
+
+/// One registration of scale 1e150 over a work volume 1e120 wide: the workspace
+/// mean's scale overflowed the raw product `tr(Rᵀ A S)` into a NaN translation,
+/// and its RMS figure overflowed (crash-70c85cd0).
+#[test]
+fn workspace_mean_of_a_huge_scale_over_a_huge_volume_is_finite() {
+    let rotation =
+        UnitQuaternion::new_normalize(nalgebra::Quaternion::new(35.0, -11.0, -11.0, -1e-300));
+    let sample = Sample::new(Isometry3::from_parts(
+        Vector3::new(-1e-300, 1e120, -18.0).into(),
+        rotation,
+    ))
+    .with_scale(1e150);
+    let center = Point3::new(-11.0, -11.0, -1e-300);
+    let size = Vector3::new(1e-300, 1e120, 18.0);
+    let workspace = Workspace::from_box(center - size / 2.0, center + size / 2.0);
+    let mean = WorkspaceMean::new(workspace)
+        .average(&[sample], None)
+        .unwrap();
+    let t = mean.target_from_source.translation.vector;
+    assert!(t.iter().all(|c| c.is_finite()), "{t:?}");
+    assert!(mean.target_from_source.rotation.angle_to(&rotation) < 1e-12);
+    assert!((mean.scale / 1e150 - 1.0).abs() < 1e-12, "{}", mean.scale);
+    // The mean of one sample is the sample, to the rounding of the points it
+    // maps (about 1e150 times the centre's distance).
+    let tolerance = 1e-12 * 1e150 * center.coords.norm();
+    assert!(
+        (t - Vector3::new(-1e-300, 1e120, -18.0)).norm() <= tolerance,
+        "{t:?}"
+    );
+    let rms = mean.extra["workspace-rms"];
+    assert!(rms.is_finite() && rms >= 0.0, "{rms}");
+}
