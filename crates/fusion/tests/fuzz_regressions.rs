@@ -37,3 +37,27 @@ fn workspace_mean_of_a_huge_scale_over_a_huge_volume_is_finite() {
     let rms = mean.extra["workspace-rms"];
     assert!(rms.is_finite() && rms >= 0.0, "{rms}");
 }
+
+/// One registration with a subnormal scale (6.6e-315): the element-wise
+/// mean's nearest scale came out negative (crash-d463395e).
+#[test]
+fn element_wise_mean_of_a_subnormal_scale_is_positive() {
+    use framereg_fusion::average::ElementWise;
+    let rotation =
+        UnitQuaternion::new_normalize(nalgebra::Quaternion::new(-6.0, 1e-3, -44.0, 1e-150));
+    let scale = f64::from_bits(0x0000_0000_500A_0AFF);
+    assert!(scale > 0.0 && !scale.is_normal());
+    let sample = Sample::new(Isometry3::from_parts(
+        Vector3::new(-44.0, -44.0, 150.0).into(),
+        rotation,
+    ))
+    .with_scale(scale);
+    let mean = ElementWise::new().average(&[sample], None).unwrap();
+    assert!(mean.scale > 0.0 && mean.scale.is_finite(), "{}", mean.scale);
+    assert!(
+        (mean.scale / scale - 1.0).abs() < 1e-6,
+        "{} vs {scale}",
+        mean.scale
+    );
+    assert!(mean.target_from_source.rotation.angle_to(&rotation) < 1e-12);
+}

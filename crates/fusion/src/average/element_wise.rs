@@ -20,7 +20,7 @@ use framereg_core::metrics::orthogonality_defect;
 use framereg_core::{Isometry3, Mapping, Matrix3, Matrix4, Point3, Translation3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::prepared::rotation_matrix;
+use super::prepared::{rotation_matrix, weight_scale};
 use super::{Average, Averager, Prepared, Sample};
 use crate::error::FusionError;
 use crate::projection::nearest_rotation;
@@ -165,14 +165,43 @@ impl Averager for ElementWise {
             orthogonality_defect: orthogonality_defect(&(a / scale_norm)),
             determinant: a.determinant(),
         };
-        let projection = nearest_rotation(&a).ok_or_else(|| FusionError::non_finite("mean", 0))?;
+        // Scales far from 1 (a subnormal 6.6e-315 made A subnormal and its
+        // nearest scale negative; found by fuzzing) are brought near 1 by a power
+        // of two `c` for the projection, and the scale divided by it: exactly A
+        // when they already are near 1.
+        let c = weight_scale(Some(&prepared.scales));
+        let a_near_one = if c == 1.0 {
+            a
+        } else {
+            let mut sum = Matrix3::zeros();
+            for ((t, s), w) in prepared
+                .transforms
+                .iter()
+                .zip(&prepared.scales)
+                .zip(&prepared.weights)
+            {
+                sum += rotation_matrix(&t.rotation) * (s * c * w);
+            }
+            sum
+        };
+        let projection =
+            nearest_rotation(&a_near_one).ok_or_else(|| FusionError::non_finite("mean", 0))?;
         // Nearest similarity in the Frobenius norm: s = tr(Rᵀ A)/3; rigid inputs stay rigid.
         let r = rotation_matrix(&projection.rotation);
         let scale = if prepared.all_rigid {
             1.0
         } else {
-            (r.transpose() * a).trace() / 3.0
+            (r.transpose() * a_near_one).trace() / 3.0 / c
         };
+        if !scale.is_finite() || scale <= 0.0 {
+            return Err(FusionError::Singular {
+                what: "element-wise mean".into(),
+                reason: format!(
+                    "the mean of the scaled rotation matrices has no positive finite scale \
+                     ({scale:e}): the inputs' rotations cancel"
+                ),
+            });
+        }
         let mean = Isometry3::from_parts(Translation3::from(b), projection.rotation);
         let mut average = prepared.finish(Self::NAME, mean, scale, 0);
         if !projection.is_unique() {
