@@ -61,3 +61,27 @@ fn element_wise_mean_of_a_subnormal_scale_is_positive() {
     );
     assert!(mean.target_from_source.rotation.angle_to(&rotation) < 1e-12);
 }
+
+/// Registrations with the smallest subnormal scale: the workspace mean
+/// returned a scale of 0 (crash-19bde938). Now a positive scale or a typed
+/// error.
+#[test]
+fn workspace_mean_of_subnormal_scales_is_positive_or_an_error() {
+    let workspace = Workspace::from_box(Point3::new(-1.0, -1.0, -1.0), Point3::new(1.0, 1.0, 1.0));
+    for scale in [5e-324, 1e-320, f64::from_bits(0x0000_0000_500A_0AFF)] {
+        let rotation =
+            UnitQuaternion::new_normalize(nalgebra::Quaternion::new(-6.0, 1e-3, -44.0, 1e-150));
+        let sample = Sample::new(Isometry3::from_parts(
+            Vector3::new(-44.0, -44.0, 150.0).into(),
+            rotation,
+        ))
+        .with_scale(scale);
+        if let Ok(mean) = WorkspaceMean::new(workspace).average(&[sample], None) {
+            assert!(
+                mean.scale > 0.0 && mean.scale.is_finite(),
+                "{scale:e}: {}",
+                mean.scale
+            );
+        }
+    }
+}

@@ -273,6 +273,17 @@ impl Averager for WorkspaceMean {
             // 1e120-wide volume would overflow the raw product (found by fuzzing).
             (r.transpose() * a * s_near_one).trace() / s_near_one.trace()
         };
+        // Subnormal input scales can round the mean's scale to 0 (found by
+        // fuzzing): a typed error, not a similarity of scale 0.
+        if !scale.is_finite() || scale <= 0.0 {
+            return Err(FusionError::Singular {
+                what: "workspace mean".into(),
+                reason: format!(
+                    "the mean of the scaled rotation matrices has no positive finite scale \
+                     ({scale:e}): the inputs' scales are too small or their rotations cancel"
+                ),
+            });
+        }
         let t = b + (a - r * scale) * c;
         let mean = Isometry3::from_parts(Translation3::from(t), projection.rotation);
 
