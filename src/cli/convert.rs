@@ -13,7 +13,7 @@ use framereg_fusion::region::fitted_region;
 
 use super::args::{ConventionArg, UnitArgs};
 use super::csv_input::display_name;
-use super::error::CliError;
+use super::error::{CliError, Location};
 use super::json_input::read_json;
 use super::output::{print, to_json, warn};
 use super::registration_file::load;
@@ -166,6 +166,26 @@ pub fn run(args: &ConvertArgs) -> Result<(), CliError> {
         }
     };
     let mapped = Pose::from_isometry(mapped);
+    let values = mapped.to_values(convention);
+    if let Some(index) = values.iter().position(|v| !v.is_finite()) {
+        let mapping = match (&args.registration, &args.model) {
+            (Some(path), _) => format!("the registration {}", display_name(path)),
+            (_, Some(path)) => format!("the model {}", display_name(path)),
+            _ => "the mapping".to_string(),
+        };
+        return Err(CliError::Failed(format!(
+            "--pose {:?}: the converted pose is not finite ({} = {}): {mapping} applied to this \
+             pose overflows the range of the numbers (about 1.8e308); check the pose's \
+             values and the registration's scale and translation",
+            args.pose,
+            convention
+                .field_names()
+                .get(index)
+                .copied()
+                .unwrap_or("a value"),
+            values[index]
+        )));
+    }
     if args.json {
         let json = ConvertJson {
             convention,
@@ -178,7 +198,6 @@ pub fn run(args: &ConvertArgs) -> Result<(), CliError> {
         warn(&warnings);
         print(&to_json(&json)?)
     } else {
-        let values = mapped.to_values(convention);
         warn(&warnings);
         print(&format!(
             "{}\n",
@@ -197,6 +216,12 @@ fn map_through_model(
 ) -> Result<(Isometry3, Option<String>), CliError> {
     let name = display_name(path);
     let model: FusionModel = read_json(path, "a fusion model file")?;
+    model.check_rotations().map_err(|error| {
+        CliError::input(
+            Location::file(&name),
+            format!("not a usable fusion model: {error}"),
+        )
+    })?;
     let mapped = if inverse {
         model.inverse_map_pose(pose).ok_or_else(|| {
             CliError::Failed(format!(

@@ -92,6 +92,7 @@ pub mod reflection;
 pub mod registration;
 pub mod registration_file;
 pub mod residual_stats;
+pub mod scaling;
 pub mod select;
 #[cfg(feature = "testkit")]
 pub mod testkit;

@@ -626,8 +626,33 @@ fn check_size(pairs: usize, objective: Objective) -> Result<(), framereg_core::R
     })
 }
 
-/// Validates `problem`, checks its size against [`MAX_PAIRS`], starts from
-/// Kabsch and runs [`refine`] for `objective`.
+/// The largest ratio of positive weights the cone-program methods accept. The
+/// solver works to a relative tolerance (about 1e-8): a pair lighter than
+/// that fraction of the heaviest would not move its optimum.
+pub const WEIGHT_RATIO_LIMIT: f64 = 1e8;
+
+/// [`RegistrationError::WeightRange`](framereg_core::RegistrationError::WeightRange)
+/// when the positive weights span more than [`WEIGHT_RATIO_LIMIT`].
+fn check_weight_range(weights: &[f64]) -> Result<(), framereg_core::RegistrationError> {
+    let positive = || weights.iter().enumerate().filter(|(_, w)| **w > 0.0);
+    let heaviest = positive().max_by(|a, b| a.1.total_cmp(b.1));
+    let lightest = positive().min_by(|a, b| a.1.total_cmp(b.1));
+    if let (Some((heaviest, &high)), Some((lightest, &low))) = (heaviest, lightest) {
+        let ratio = high / low;
+        if ratio > WEIGHT_RATIO_LIMIT {
+            return Err(framereg_core::RegistrationError::WeightRange {
+                heaviest,
+                lightest,
+                ratio,
+                limit: WEIGHT_RATIO_LIMIT,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Validates `problem`, checks its size against [`MAX_PAIRS`] and the range of
+/// its weights, starts from Kabsch and runs [`refine`] for `objective`.
 pub(crate) fn refine_problem(
     problem: &framereg_core::Problem<'_>,
     min_pairs: usize,
@@ -641,6 +666,9 @@ pub(crate) fn refine_problem(
     problem.validate(min_pairs)?;
     check_size(problem.len(), objective)?;
     let (pairs, weights) = (problem.pairs(), problem.weights());
+    if let Some(weights) = weights {
+        check_weight_range(weights)?;
+    }
     let moments = accumulate_moments_with(pairs, weights, Parallelism::Auto);
     let start = fit_moments(&moments);
     let outcome = refine(
@@ -667,6 +695,13 @@ pub(crate) fn refine_problem(
     let fit = Fit::new(outcome.target_from_source, 1.0)
         .with_reflection(start.rotation.reflection())
         .with_moments(moments);
+    // Coincident points, or finite values whose products overflow, give a
+    // fit that is not finite: the typed error instead (found by fuzzing).
+    let fit = framereg_core::scaling::finite_fit_or_error(
+        fit,
+        problem,
+        framereg_core::ScaleModel::Rigid,
+    )?;
     Ok(Refined {
         fit,
         report,

@@ -148,6 +148,55 @@ impl Workspace {
     }
 }
 
+/// The RMS disagreement `√(Σₖ ŵₖ E‖(L − Lₖ) x + (t − tₖ)‖²)` over the work
+/// volume (centroid `c`, covariance `S`):
+/// `E‖…‖² = ‖(L − Lₖ) c + t − tₖ‖² + tr((L − Lₖ) S (L − Lₖ)ᵀ)`. Its squares
+/// are taken on lengths multiplied by a power of two `k` when they would
+/// overflow (a 1e150 disagreement is representable, its square is not), and
+/// the root divided by `k`: exactly the same figure when nothing overflows.
+fn workspace_rms(
+    prepared: &Prepared,
+    linear: &[Matrix3],
+    l: &Matrix3,
+    t: &Vector3,
+    c: &Vector3,
+    covariance: &Matrix3,
+) -> f64 {
+    let cost = |k: f64| {
+        let mut cost = 0.0;
+        for ((lk, tk), w) in linear
+            .iter()
+            .zip(&prepared.transforms)
+            .zip(&prepared.weights)
+        {
+            let d = l - lk;
+            let offset = (d * c + t - tk.translation.vector) * k;
+            cost +=
+                w * (offset.norm_squared() + (d * (covariance * (k * k)) * d.transpose()).trace());
+        }
+        cost.max(0.0).sqrt() / k
+    };
+    let rms = cost(1.0);
+    if rms.is_finite() {
+        return rms;
+    }
+    let largest = linear
+        .iter()
+        .zip(&prepared.transforms)
+        .map(|(lk, tk)| {
+            let d = l - lk;
+            (d * c + t - tk.translation.vector)
+                .amax()
+                .max(d.amax() * covariance.amax().sqrt())
+        })
+        .fold(0.0_f64, f64::max);
+    if largest.is_finite() && largest > 0.0 {
+        cost(framereg_core::scaling::power_of_two_reciprocal(largest))
+    } else {
+        rms
+    }
+}
+
 /// The workspace mean: `R̄ = polar(A S)`, `t̄ = b + (A − R̄) c`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct WorkspaceMean {
@@ -205,35 +254,45 @@ impl Averager for WorkspaceMean {
         let c = self.workspace.centroid.coords;
         let s = self.workspace.covariance
             + Matrix3::identity() * (REGULARISATION * self.workspace.covariance.trace());
-        let projection =
-            nearest_rotation(&(a * s)).ok_or_else(|| FusionError::non_finite("mean", 0))?;
+        // polar(A S) is that of A (c S) for any c > 0: a work volume far from 1
+        // in size (1e-150 or 1e150 wide) is projected with S brought near 1 by
+        // a power of two, exactly, so that A S neither underflows nor overflows.
+        let s_near_one = match s.trace() {
+            trace if trace > 0.0 && !framereg_core::scaling::COMFORTABLE.contains(&trace) => {
+                s * framereg_core::scaling::power_of_two_reciprocal(trace)
+            }
+            _ => s,
+        };
+        let projection = nearest_rotation(&(a * s_near_one))
+            .ok_or_else(|| FusionError::non_finite("mean", 0))?;
         let r = rotation_matrix(&projection.rotation);
         let scale = if prepared.all_rigid {
             1.0
         } else {
-            (r.transpose() * a * s).trace() / s.trace()
+            // The same ratio on the normalised S: a scale of 1e150 over a
+            // 1e120-wide volume would overflow the raw product (found by fuzzing).
+            (r.transpose() * a * s_near_one).trace() / s_near_one.trace()
         };
+        // Subnormal input scales can round the mean's scale to 0 (found by
+        // fuzzing): a typed error, not a similarity of scale 0.
+        if !scale.is_finite() || scale <= 0.0 {
+            return Err(FusionError::Singular {
+                what: "workspace mean".into(),
+                reason: format!(
+                    "the mean of the scaled rotation matrices has no positive finite scale \
+                     ({scale:e}): the inputs' scales are too small or their rotations cancel"
+                ),
+            });
+        }
         let t = b + (a - r * scale) * c;
         let mean = Isometry3::from_parts(Translation3::from(t), projection.rotation);
 
         // Σₖ ŵₖ E‖(L − Lₖ) x + (t − tₖ)‖² with E over (c, S):
         // ‖(L − Lₖ) c + t − tₖ‖² + tr((L − Lₖ) S (L − Lₖ)ᵀ).
         let l = r * scale;
-        let mut cost = 0.0;
-        for ((lk, tk), w) in linear
-            .iter()
-            .zip(&prepared.transforms)
-            .zip(&prepared.weights)
-        {
-            let d = l - lk;
-            let offset = d * c + t - tk.translation.vector;
-            cost += w
-                * (offset.norm_squared() + (d * self.workspace.covariance * d.transpose()).trace());
-        }
+        let rms = workspace_rms(&prepared, &linear, &l, &t, &c, &self.workspace.covariance);
         let mut average = prepared.finish(Self::NAME, mean, scale, 0);
-        average
-            .extra
-            .insert("workspace-rms".into(), cost.max(0.0).sqrt());
+        average.extra.insert("workspace-rms".into(), rms);
         if !projection.is_unique() {
             average.warnings.push(Warning::NonUniqueProjection {
                 singular_values: projection.singular_values,
