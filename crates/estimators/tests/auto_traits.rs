@@ -22,6 +22,7 @@ fn the_methods_holding_trait_objects_are_send_sync_and_unpin() {
     assert_thread_safe::<framereg_estimators::robust::gnc::Gnc>();
     assert_thread_safe::<framereg_estimators::robust::irls::Irls>();
     assert_thread_safe::<framereg_estimators::robust::ransac::Ransac>();
+    assert_thread_safe::<framereg_estimators::robust::clique::Clique>();
     assert_thread_safe::<framereg_estimators::solver::EstimatorSolver>();
 }
 
@@ -38,13 +39,27 @@ fn every_public_type_is_send_sync_unpin_and_unwind_safe() {
     assert_auto_traits::<framereg_estimators::robust::irls::IrlsParams>();
     assert_auto_traits::<framereg_estimators::robust::irls::Scale>();
     assert_auto_traits::<framereg_estimators::robust::kernels::Kernel>();
+    assert_auto_traits::<framereg_estimators::robust::clique::CliqueParams>();
+    assert_auto_traits::<framereg_estimators::robust::prune::Prune>();
+    assert_auto_traits::<framereg_estimators::robust::prune::NoiseBound>();
+    assert_auto_traits::<framereg_estimators::robust::prune::CliquePruning>();
+    assert_auto_traits::<framereg_estimators::robust::prune::Pruned>();
+    assert_auto_traits::<framereg_estimators::robust::consistency_graph::PairBounds<'static>>();
+    assert_auto_traits::<framereg_estimators::robust::consistency_graph::Representation>();
+    assert_auto_traits::<framereg_estimators::robust::consistency_graph::ConsistencyGraph>();
+    assert_auto_traits::<framereg_estimators::robust::consistency_graph::Neighbours<'static>>();
+    assert_auto_traits::<framereg_estimators::robust::max_clique::CliqueResult>();
+    assert_auto_traits::<framereg_estimators::robust::scale::DataScale>();
+    #[cfg(feature = "convex")]
     assert_auto_traits::<framereg_estimators::robust::l1::L1>();
+    #[cfg(feature = "convex")]
     assert_auto_traits::<framereg_estimators::robust::minimax::Minimax>();
     assert_auto_traits::<framereg_estimators::robust::ransac::MinimalMethod>();
     assert_auto_traits::<framereg_estimators::robust::ransac::RansacParams>();
     assert_auto_traits::<framereg_estimators::robust::sampler::SplitMix64>();
     assert_auto_traits::<framereg_estimators::robust::sampler::Xoshiro256StarStar>();
     assert_auto_traits::<framereg_estimators::robust::scoring::MsacScore>();
+    #[cfg(feature = "convex")]
     assert_auto_traits::<framereg_estimators::robust::socp::SocpParams>();
     assert_auto_traits::<framereg_estimators::rotation::RotationFit>();
     assert_auto_traits::<framereg_estimators::rotation::SignedSvd>();

@@ -269,3 +269,34 @@ fn bad_input_gives_typed_errors() {
     let zero = GaussianProcess::fit(&pts, &vec![Vector3::zeros(); 10], &gp).unwrap();
     assert_eq!(zero.value(&Point3::new(3.0, 3.0, 3.0)), Vector3::zeros());
 }
+
+#[test]
+fn a_nearly_planar_grid_does_not_tilt_the_spline_off_its_plane() {
+    // Seats on a table, their reported heights scattered by about a millimetre
+    // over half a metre: a linear tail along z would be fitted to that noise.
+    let inputs: Vec<Point3> = (0..16)
+        .map(|i| {
+            let wobble = [0.7, -1.1, 0.4, 1.3, -0.6, -0.9, 1.0, -0.2][i % 8];
+            Point3::new(
+                (i % 4) as f64 * 150.0,
+                (i / 4) as f64 * 150.0,
+                10.0 + wobble,
+            )
+        })
+        .collect();
+    // A smooth error that does not depend on z, plus noise of the size of the
+    // height scatter.
+    let field = |p: &Point3| Vector3::new(2e-3 * p.x, -1e-3 * p.y, 0.5 + 1e-6 * p.x * p.y);
+    let noise = [0.3, -0.2, 0.1, -0.3, 0.2, 0.0, -0.1, 0.25];
+    let values: Vec<Vector3> = inputs
+        .iter()
+        .enumerate()
+        .map(|(i, p)| field(p) + Vector3::repeat(noise[i % 8]))
+        .collect();
+    let spline = ThinPlateSpline::fit(&inputs, &values, &RbfConfig::new()).unwrap();
+    for height in [10.0, 200.0, 400.0] {
+        let q = Point3::new(225.0, 300.0, height);
+        let error = (spline.value(&q) - field(&q)).norm();
+        assert!(error < 1.0, "{height} mm: the spline is off by {error}");
+    }
+}

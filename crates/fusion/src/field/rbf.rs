@@ -49,8 +49,14 @@ use crate::error::FusionError;
 use crate::points::{rms_spread, seeded_subset};
 use crate::warning::Warning;
 
-/// Principal axes with less spread than this (relative) are left out of the tail.
-const FLAT_AXIS: f64 = 1e-6;
+/// Principal axes with less spread than this, relative to the largest, are left
+/// out of the tail. Along such an axis the inputs' scatter is measurement noise
+/// (a grid of seats on a table whose reported heights differ by a millimetre
+/// over half a metre), and a linear tail fitted to it extrapolates the noise's
+/// slope off the plane: on the digital twin's 16-seat grid (0.4 % relative
+/// spread in z) the spline erred by 188 mm at the sites 400 mm above it, where
+/// without that axis it stays with the Gaussian process at 1–3 mm.
+const FLAT_AXIS: f64 = 1e-2;
 
 /// How much the spline smooths.
 #[non_exhaustive]
