@@ -157,8 +157,11 @@ fn userframe_prints_finite_exact_angles_near_1e_minus_90() {
             "--json",
         ]);
         assert_success(&output);
-        assert!(!stdout(&output).contains("NaN") && !stdout(&output).contains("null"));
+        assert!(!stdout(&output).contains("NaN"));
         let value = json(&stdout(&output));
+        // Every value of the pose is a number (`"unit": null` is the
+        // undeclared unit, not a failed value).
+        assert!((0..6).all(|k| value["pose"][k].is_f64()), "{value}");
         for k in 3..6 {
             let angle = value["pose"][k].as_f64().unwrap();
             let expected = reference["pose"][k].as_f64().unwrap();
