@@ -6,7 +6,8 @@ use std::path::PathBuf;
 use clap::Args;
 
 use framereg::bench::evaluation::report::json::report_json;
-use framereg::bench::evaluation::report::markdown::{is_paper_method, pvalue};
+use framereg::bench::evaluation::report::markdown::pvalue;
+use framereg::bench::evaluation::report::table_one::is_paper_method;
 use framereg::bench::evaluation::{CaseResult, Study, StudyConfig, StudyResults, report};
 use framereg::sim::paper::DEFAULT_SEED;
 

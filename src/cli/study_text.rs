@@ -2,8 +2,8 @@
 //! and `framereg demo`: Table I per robot (beside the paper's published values
 //! where the paper has them), and what differs significantly.
 
-use framereg::bench::evaluation::paper_table::published;
-use framereg::bench::evaluation::report::markdown::{is_paper_method, pvalue};
+use framereg::bench::evaluation::report::markdown::pvalue;
+use framereg::bench::evaluation::report::table_one::table_one_rows;
 use framereg::bench::evaluation::{CaseResult, Measurement, StudyResults};
 
 use super::report::{Table, fixed};
@@ -27,19 +27,11 @@ pub fn table_one(results: &StudyResults, robot: &str, with_paper: bool) -> Strin
     }
     let header: Vec<&str> = header.iter().map(String::as_str).collect();
     let mut table = Table::new(&header).left(0).left(1);
-    for r in results.results.iter().filter(|r| r.robot == robot) {
-        let mut cells = vec![
-            r.case.clone(),
-            r.method.clone(),
-            fixed(r.translation.mean, 3),
-            fixed(r.translation.std, 3),
-            fixed(r.translation.max, 3),
-            fixed(r.rotation_deg.mean, 3),
-            fixed(r.rotation_deg.std, 3),
-            fixed(r.rotation_deg.max, 3),
-        ];
+    for row in table_one_rows(results, robot, with_paper) {
+        let mut cells = vec![row.result.case.clone(), row.result.method.clone()];
+        cells.extend(row.figures().map(|figure| fixed(figure, 3)));
         if with_paper {
-            match published(robot, &r.case).filter(|_| is_paper_method(r)) {
+            match row.paper {
                 Some(p) => cells.extend([
                     format!("{:.3} ± {:.3}", p.translation_mean_mm, p.translation_std_mm),
                     format!("{:.3} ± {:.3}", p.rotation_mean_deg, p.rotation_std_deg),

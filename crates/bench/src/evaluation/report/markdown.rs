@@ -4,11 +4,12 @@
 use std::fmt::Write as _;
 
 use crate::evaluation::measure::Measurement;
-use crate::evaluation::paper_table::{published, published_seat};
+use crate::evaluation::paper_table::published_seat;
 use crate::evaluation::results::{CaseResult, Correlation, KsComparison, StudyResults};
 
 use super::csv::{SEATS_FILE, SITES_FILE};
 use super::json::RESULTS_FILE;
+use super::table_one::table_one_rows;
 
 /// The index file's name.
 pub const INDEX_FILE: &str = "index.md";
@@ -46,22 +47,14 @@ pub fn table_one(results: &StudyResults, robot: &str) -> String {
         },
         if with_paper { "---|---|" } else { "" },
     );
-    for r in results.results.iter().filter(|r| r.robot == robot) {
-        let _ = write!(
-            text,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
-            r.case,
-            r.method,
-            r.n_pairs,
-            fixed(r.translation.mean, 3),
-            fixed(r.translation.std, 3),
-            fixed(r.translation.max, 3),
-            fixed(r.rotation_deg.mean, 3),
-            fixed(r.rotation_deg.std, 3),
-            fixed(r.rotation_deg.max, 3),
-        );
+    for row in table_one_rows(results, robot, with_paper) {
+        let r = row.result;
+        let _ = write!(text, "| {} | {} | {} |", r.case, r.method, r.n_pairs);
+        for figure in row.figures() {
+            let _ = write!(text, " {} |", fixed(figure, 3));
+        }
         if with_paper {
-            match published(robot, &r.case).filter(|_| is_paper_method(r)) {
+            match row.paper {
                 Some(p) => {
                     let _ = write!(
                         text,
@@ -78,15 +71,6 @@ pub fn table_one(results: &StudyResults, robot: &str) -> String {
         text.push('\n');
     }
     text
-}
-
-/// Whether `result` is the paper's own method for its case (the three-point
-/// method, or the element-wise average).
-pub fn is_paper_method(result: &CaseResult) -> bool {
-    matches!(
-        (result.case.as_str(), result.method.as_str()),
-        ("short-hand" | "long-hand" | "cop", "three-point") | ("average", "elementwise")
-    )
 }
 
 /// The KS matrix of one robot: p-values, `*` where significant.

@@ -19,6 +19,7 @@ pub mod csv;
 pub mod json;
 pub mod markdown;
 pub mod plots;
+pub mod table_one;
 
 use std::path::{Path, PathBuf};
 
