@@ -161,11 +161,13 @@ impl Study {
         let jobs: Vec<(usize, usize)> = (0..robots.len())
             .flat_map(|r| (0..self.methods.len()).map(move |m| (r, m)))
             .collect();
+        // Each robot's cases and seats, built once and shared by its jobs.
+        let inputs: Vec<RobotInputs> = robots.iter().map(|robot| self.inputs(robot)).collect();
         let done = AtomicUsize::new(0);
         let measured: Vec<Vec<Measured>> = jobs
             .par_iter()
             .map(|&(r, m)| {
-                let outcomes = self.methods[m].register(&self.inputs(&robots[r]));
+                let outcomes = self.methods[m].register(&inputs[r]);
                 let measured = outcomes
                     .into_iter()
                     .map(|outcome| self.measure(&robots[r], m, outcome))
@@ -226,9 +228,12 @@ impl Study {
         };
         let mut rng =
             ChaCha8Rng::seed_from_u64(stream_seed(self.seed, robot, &outcome.case, &label));
-        let sites = match (&self.cell, self.robot_index(robot)) {
-            (Some(cell), Some(index)) => commanded_sites(cell, index, mapping, &mut rng),
-            _ => recorded_sites(&sites_of(&self.scenario, robot), mapping),
+        // The simulated cell and the robot's place in it, when the sites are
+        // commanded (the built-in scenarios); recorded otherwise.
+        let commanded = self.cell.as_ref().zip(self.robot_index(robot));
+        let sites = match commanded {
+            Some((cell, index)) => commanded_sites(cell, index, mapping, &mut rng),
+            None => recorded_sites(&sites_of(&self.scenario, robot), mapping),
         };
         let sites = match sites {
             Ok(sites) => sites,
@@ -240,11 +245,9 @@ impl Study {
             .iter()
             .filter(|v| v.robot == robot)
             .collect();
-        let seats = match (&self.cell, self.robot_index(robot)) {
-            (Some(cell), Some(index)) => {
-                seat_checks(&seats, mapping, Some((cell, index, &mut rng)))
-            }
-            _ => seat_checks(&seats, mapping, None),
+        let seats = match commanded {
+            Some((cell, index)) => seat_checks(&seats, mapping, Some((cell, index, &mut rng))),
+            None => seat_checks(&seats, mapping, None),
         };
         let column =
             |f: fn(&super::measure::SiteError) -> f64| sites.iter().map(f).collect::<Vec<f64>>();
