@@ -490,11 +490,22 @@ const ENTRIES: &[Entry] = &[
                 description: "the most branch-and-bound nodes per clique search; beyond it the \
                               best clique found is used and reported as not proven maximum",
             },
+            ParamDeclaration {
+                name: "search",
+                kind: ParamKind::Choice,
+                default: "sampled",
+                description: "`sampled`: a seeded random subgraph first, whose clique's motion \
+                              keeps every pair within the bound (not proven maximum), the full \
+                              graph only when it cannot decide; `full`: always the full graph",
+            },
         ],
         build: |params| {
             let clique_params = CliqueParams {
                 noise_bound: params.get("noise-bound").parse::<NoiseBound>()?,
                 max_nodes: params.integer("max-nodes")?,
+                search: params
+                    .get("search")
+                    .parse::<crate::robust::prune::CliqueSearch>()?,
             };
             Ok(Box::new(Clique::new(clique_params)?))
         },

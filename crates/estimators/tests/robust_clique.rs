@@ -14,7 +14,7 @@ use framereg_estimators::registry::create;
 use framereg_estimators::robust::consistency_graph::{
     ConsistencyGraph, PairBounds, Representation,
 };
-use framereg_estimators::robust::prune::{CliquePruning, NoiseBound};
+use framereg_estimators::robust::prune::{CliquePruning, CliqueSearch, NoiseBound};
 use framereg_estimators::robust::{Clique, CliqueParams, Gnc, Irls, Prune, Ransac};
 use robust_support::{Contaminated, distance};
 
@@ -45,14 +45,45 @@ fn conformance_of_clique_and_of_every_pruned_method() {
 
 /// The evidence in debug: 1 000 pairs, 0.1 mm noise, uniform outliers
 /// at 50–99 %, two seeds per rate (the example runs five in release): the exact
-/// inlier set, and within 1e-4 rad and 0.3 mm of Kabsch on the inliers.
+/// inlier set, and within 1e-4 rad and 0.3 mm of Kabsch on the inliers, with
+/// the full graph (the clique proven maximum) and with the default sampled
+/// search (proven only where it fell back to the full graph).
 #[test]
 fn recovers_the_inlier_set_from_fifty_to_ninety_nine_percent() {
+    let full = Clique::new(CliqueParams::default().with_search(CliqueSearch::Full)).unwrap();
     for (k, rate) in [0.5, 0.9, 0.95, 0.98, 0.99].into_iter().enumerate() {
         for seed in 0..2 {
             let data = Contaminated::new(1000, rate, 1000 * seed + k as u64);
             let reference = data.reference();
-            let registration = Clique::default().estimate(&data.problem()).unwrap();
+            let sampled = Clique::default().estimate(&data.problem()).unwrap();
+            assert_eq!(
+                sampled.inliers.as_deref(),
+                Some(data.inliers.as_slice()),
+                "sampled {rate} seed {seed}"
+            );
+            let (rotation, translation) =
+                distance(&sampled.target_from_source, &reference.target_from_source);
+            assert!(
+                rotation < 1e-4 && translation < 0.3,
+                "sampled {rate}: {rotation:e} rad, {translation:e} mm"
+            );
+            let sample_size = extra(&sampled, "clique_sample_size");
+            assert_eq!(
+                extra(&sampled, "clique_proven_maximum"),
+                if sample_size == 0.0 { 1.0 } else { 0.0 },
+                "sampled {rate}"
+            );
+            // The subgraph decides where the inliers are plentiful.
+            if rate <= 0.9 {
+                assert!(sample_size > 0.0, "{rate} seed {seed}");
+            }
+            let bound = extra(&sampled, "clique_noise_bound");
+            assert!(
+                (0.35..1.0).contains(&bound),
+                "sampled {rate}: bound {bound}"
+            );
+            let registration = full.estimate(&data.problem()).unwrap();
+            assert_eq!(extra(&registration, "clique_sample_size"), 0.0);
             assert_eq!(
                 registration.inliers.as_deref(),
                 Some(data.inliers.as_slice()),

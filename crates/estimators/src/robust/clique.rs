@@ -9,7 +9,12 @@
 //!    `2 c̄`) and its maximum clique ([`max_clique`](super::max_clique); exact
 //!    within a node cap, PMC's branch and bound). Every pair outside the clique
 //!    is an outlier; the bound `c̄` is `noise-bound`, or from the data
-//!    ([`NoiseBound::Auto`], the default; see [`prune`](super::prune)).
+//!    ([`NoiseBound::Auto`], the default; see [`prune`](super::prune)). By
+//!    default (`search=sampled`) a seeded random subgraph is tried first
+//!    ([`progressive`](super::progressive)): when its clique is beyond chance,
+//!    the pairs within `c̄` of that clique's motion are kept (a clique of the
+//!    graph, not proven maximum), and the full graph is built only when the
+//!    subgraph cannot decide; `search=full` always builds it.
 //! 2. **GNC-TLS** ([`Gnc`]) with the same `c̄` on the clique: a chance member
 //!    of the clique (an outlier whose distances to every inlier happen to agree
 //!    within `2 c̄`) is not consistent with the inliers' motion and is dropped.
@@ -33,7 +38,7 @@ use serde::{Deserialize, Serialize};
 
 use super::gnc::{Gnc, GncParams};
 use super::max_clique::DEFAULT_MAX_NODES;
-use super::prune::{CliquePruning, NoiseBound, annotate};
+use super::prune::{CliquePruning, CliqueSearch, NoiseBound, annotate};
 
 /// The registry name of [`Clique`].
 pub const NAME: &str = "clique";
@@ -55,6 +60,10 @@ pub struct CliqueParams {
     /// The most branch-and-bound nodes per clique search (≥ 1). Default
     /// [`DEFAULT_MAX_NODES`].
     pub max_nodes: u64,
+    /// A sampled subgraph first, or always the full graph (proven maximum).
+    /// Default [`CliqueSearch::Sampled`].
+    #[serde(default)]
+    pub search: CliqueSearch,
 }
 
 impl Default for CliqueParams {
@@ -62,6 +71,7 @@ impl Default for CliqueParams {
         Self {
             noise_bound: NoiseBound::Auto,
             max_nodes: DEFAULT_MAX_NODES,
+            search: CliqueSearch::Sampled,
         }
     }
 }
@@ -81,10 +91,25 @@ impl CliqueParams {
         self
     }
 
+    /// The same parameters with another [`search`](Self::search).
+    ///
+    /// ```
+    /// use framereg_estimators::robust::CliqueParams;
+    /// use framereg_estimators::robust::prune::CliqueSearch;
+    /// let full = CliqueParams::default().with_search(CliqueSearch::Full);
+    /// assert_eq!(full.search, CliqueSearch::Full);
+    /// ```
+    #[must_use]
+    pub fn with_search(mut self, search: CliqueSearch) -> Self {
+        self.search = search;
+        self
+    }
+
     fn pruning(&self) -> CliquePruning {
         CliquePruning {
             noise_bound: self.noise_bound,
             max_nodes: self.max_nodes,
+            search: self.search,
         }
     }
 

@@ -44,6 +44,12 @@ pub const DENSE_LIMIT: usize = 16_384;
 /// From this many pairs on the rows are built on the rayon pool.
 pub const PARALLEL_ROWS: usize = 256;
 
+/// A word of a row with at most this many columns to check is checked column by
+/// column rather than by the vectorised run over its 64: the restriction of a
+/// sparse looser graph (a 5 mm graph of 1 000 pairs at 99 % outliers has about
+/// 22 neighbours a row) then costs about its edges, not a full build.
+const FEW_COLUMNS: u32 = 6;
+
 /// How far each pair's measurements may be from the truth.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum PairBounds<'a> {
@@ -173,7 +179,10 @@ struct UpperRow<'a> {
 }
 
 impl UpperRow<'_> {
-    /// The words of row `i` for the columns after `i`.
+    /// The words of row `i` for the columns after `i`. A word with at most
+    /// [`FEW_COLUMNS`] columns to check (the row of a sparse looser graph) is
+    /// checked column by column, the others by the vectorised run: the same
+    /// arithmetic either way, so the same bits.
     #[inline(always)]
     fn fill(&self, row: &mut [u64]) {
         let (i, n) = (self.i, self.n);
@@ -185,6 +194,20 @@ impl UpperRow<'_> {
             }
             let start = (64 * w).max(i + 1);
             let end = (64 * (w + 1)).min(n);
+            let wanted = self.usable_words[w] & (u64::MAX << (start - 64 * w));
+            if wanted.count_ones() <= FEW_COLUMNS {
+                let mut word = 0u64;
+                let mut remaining = wanted;
+                while remaining != 0 {
+                    let bit = remaining.trailing_zeros() as usize;
+                    remaining &= remaining - 1;
+                    let j = 64 * w + bit;
+                    let tolerance = self.half_widths[i] + self.half_widths[j];
+                    word |= u64::from(self.columns.consistent(i, j, tolerance)) << bit;
+                }
+                row[w] = word;
+                continue;
+            }
             self.columns
                 .consistent_run(i, start, end, self.half_widths, &mut flags);
             let mut packed = 0u64;

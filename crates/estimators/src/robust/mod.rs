@@ -71,8 +71,8 @@
 //! The modules underneath are public for composite methods and benchmarks:
 //! [`sampler`] (a seeded, splittable PRNG and minimal samples), [`scoring`] (the
 //! MSAC pass), [`kernels`] (the M-estimator losses), [`socp`] (the parameters
-//! of the cone-program scheme), and [`consistency_graph`], [`max_clique`] and
-//! [`prune`] (the pruning).
+//! of the cone-program scheme), and [`consistency_graph`], [`max_clique`],
+//! [`progressive`] and [`prune`] (the pruning).
 //!
 //! [`Registration::inliers`]: framereg_core::Registration::inliers
 //! [`Registration::weights`]: framereg_core::Registration::weights
@@ -120,6 +120,7 @@ pub mod l1;
 pub mod max_clique;
 #[cfg(feature = "convex")]
 pub mod minimax;
+pub mod progressive;
 pub mod prune;
 pub mod ransac;
 pub mod sampler;

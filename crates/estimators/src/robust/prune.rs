@@ -45,6 +45,18 @@
 //!    coarse one (noise over 1 % of the spread), the graph is rebuilt at it
 //!    instead.
 //!
+//! # Sampled or full
+//! By default ([`CliqueSearch::Sampled`]) the clique is first grown from a
+//! seeded random subgraph ([`progressive`](super::progressive)): when its
+//! clique is too large for chance, every pair within the bound of that
+//! clique's motion is kept (itself a clique of the graph, by the triangle
+//! inequality), without the `n²/2` checks of the full graph; the result is then
+//! not proven maximum ([`Pruned::proven_maximum`] `false`,
+//! [`Pruned::sample_size`] the subgraph's pairs). When the subgraph cannot
+//! decide (few inliers, a second motion, under [`progressive::FIRST_SAMPLE`]
+//! `× 2` usable pairs) the full graph is built as below.
+//! [`CliqueSearch::Full`] always builds it.
+//!
 //! Why not from the pairwise distance differences alone? At 99 % outliers the
 //! inlier–inlier differences are one in ten thousand of them, below any robust
 //! statistic's breakdown point; and minimal samples are all-inlier one time in a
@@ -61,6 +73,7 @@ use serde::{Deserialize, Serialize};
 use super::common::{CentredPairs, base_weight, require_positive};
 use super::consistency_graph::{ConsistencyGraph, PairBounds};
 use super::max_clique::{CliqueResult, DEFAULT_MAX_NODES, maximum_clique};
+use super::progressive::{self, FirstPass, sampled_clique};
 
 /// The coarse bound of the first pass, as a fraction of the robust spread.
 pub const COARSE_FRACTION: f64 = 0.01;
@@ -90,6 +103,47 @@ pub enum Prune {
     /// Only the maximum clique of the consistency graph, with the noise bound
     /// from the data ([`NoiseBound::Auto`]).
     Clique,
+}
+
+/// Where the clique is searched.
+#[non_exhaustive]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CliqueSearch {
+    /// A seeded random subgraph first, the full graph when it cannot decide
+    /// (the default; [`progressive`](super::progressive)): a sampled result is
+    /// a clique of the graph but not proven maximum.
+    #[default]
+    Sampled,
+    /// Always the full graph: the maximum clique, proven within the node cap.
+    Full,
+}
+
+impl std::str::FromStr for CliqueSearch {
+    type Err = RegistrationError;
+
+    /// `sampled` or `full`.
+    ///
+    /// ```
+    /// use framereg_estimators::robust::prune::CliqueSearch;
+    /// assert_eq!("full".parse::<CliqueSearch>()?, CliqueSearch::Full);
+    /// assert_eq!(" Sampled ".parse::<CliqueSearch>()?, CliqueSearch::Sampled);
+    /// assert!("all".parse::<CliqueSearch>().is_err());
+    /// # Ok::<(), framereg_core::RegistrationError>(())
+    /// ```
+    fn from_str(text: &str) -> Result<Self, Self::Err> {
+        let text = text.trim();
+        if text.eq_ignore_ascii_case("sampled") {
+            Ok(CliqueSearch::Sampled)
+        } else if text.eq_ignore_ascii_case("full") {
+            Ok(CliqueSearch::Full)
+        } else {
+            Err(RegistrationError::invalid_parameter(
+                "search",
+                format!("expected `sampled` or `full`, got `{text}`"),
+            ))
+        }
+    }
 }
 
 /// The noise bound `c̄` of the pruning: given, or from the data.
@@ -142,6 +196,10 @@ pub struct CliquePruning {
     /// The most branch-and-bound nodes of each clique search (≥ 1). Default
     /// [`DEFAULT_MAX_NODES`].
     pub max_nodes: u64,
+    /// Sampled subgraph first, or the full graph. Default
+    /// [`CliqueSearch::Sampled`].
+    #[serde(default)]
+    pub search: CliqueSearch,
 }
 
 impl Default for CliquePruning {
@@ -149,6 +207,7 @@ impl Default for CliquePruning {
         Self {
             noise_bound: NoiseBound::Auto,
             max_nodes: DEFAULT_MAX_NODES,
+            search: CliqueSearch::Sampled,
         }
     }
 }
@@ -166,12 +225,20 @@ pub struct Pruned {
     pub derived: bool,
     /// The coarse bound of the first pass (derived bounds only).
     pub coarse_bound: Option<f64>,
-    /// Whether the clique is proven maximum (the search finished within its cap).
+    /// Whether the clique is proven maximum (the full graph's search finished
+    /// within its cap; never for a sampled result).
     pub proven_maximum: bool,
-    /// Branch-and-bound nodes of the final clique search.
+    /// Branch-and-bound nodes of the final clique search (of the full graph; 0
+    /// for a sampled result).
     pub nodes: u64,
-    /// The size of the largest clique disjoint from the one kept.
+    /// The size of the largest clique disjoint from the one kept. For a sampled
+    /// result it is exact when the subgraph shows a disjoint clique of more than
+    /// [`progressive::CHANCE_RUNNER_UP`] pairs, and otherwise the subgraph's
+    /// figure (chance size); [`progressive`](super::progressive), step 4.
     pub runner_up: usize,
+    /// The pairs of the random subgraph a sampled result was grown from; `None`
+    /// when the full graph was searched.
+    pub sample_size: Option<usize>,
     /// [`Warning::AmbiguousConsensus`] when the runner-up is nearly as large.
     pub warning: Option<Warning>,
 }
@@ -226,6 +293,19 @@ impl CliquePruning {
         let usable: Vec<bool> = (0..pairs.len())
             .map(|i| base_weight(weights, i) > 0.0)
             .collect();
+        // The points' robust spread, for a derived bound (coincident points: any
+        // positive bound; the diagnostics report the set).
+        let spread = match self.noise_bound {
+            NoiseBound::Auto => Some(robust_spread(pairs, &usable))
+                .filter(|&s| s > 0.0)
+                .unwrap_or(1.0),
+            NoiseBound::Fixed(_) => 1.0,
+        };
+        if self.search == CliqueSearch::Sampled
+            && let Some(pruned) = self.sampled(problem, &usable, spread)?
+        {
+            return Ok(pruned);
+        }
         let (graph, clique, noise_bound, coarse_bound) = match self.noise_bound {
             NoiseBound::Fixed(bound) => {
                 let graph =
@@ -233,7 +313,7 @@ impl CliquePruning {
                 let clique = maximum_clique(&graph, None, self.max_nodes);
                 (graph, clique, bound, None)
             }
-            NoiseBound::Auto => self.derive(pairs, &usable)?,
+            NoiseBound::Auto => self.derive(pairs, &usable, spread)?,
         };
         let size = clique.members.len();
         if size < 3 {
@@ -271,7 +351,64 @@ impl CliquePruning {
             nodes: clique.nodes,
             runner_up,
             warning,
+            sample_size: None,
         })
+    }
+
+    /// The progressive subgraph's result ([`progressive`](super::progressive)),
+    /// or `None` when the full graph must decide.
+    fn sampled(
+        &self,
+        problem: &Problem<'_>,
+        usable: &[bool],
+        spread: f64,
+    ) -> Result<Option<Pruned>, RegistrationError> {
+        let pairs = problem.pairs();
+        if 2 * progressive::FIRST_SAMPLE > usable.iter().filter(|&&u| u).count() {
+            return Ok(None);
+        }
+        let (first_pass, floor) = match self.noise_bound {
+            NoiseBound::Fixed(bound) => (FirstPass::Given(bound), 0.0),
+            NoiseBound::Auto => (
+                FirstPass::Derived {
+                    coarse: COARSE_FRACTION * spread,
+                },
+                ROUNDING_FLOOR * spread,
+            ),
+        };
+        let derive =
+            |members: &[usize]| (NOISE_BOUND_SCALES * clique_sigma(pairs, members)).max(floor);
+        let Some(found) = sampled_clique(
+            pairs,
+            usable,
+            first_pass,
+            problem.seed(),
+            self.max_nodes,
+            &derive,
+        )?
+        else {
+            return Ok(None);
+        };
+        let mut kept = vec![false; pairs.len()];
+        for &i in &found.members {
+            kept[i] = true;
+        }
+        let coarse_bound = match first_pass {
+            FirstPass::Derived { coarse } => Some(coarse),
+            FirstPass::Given(_) => None,
+        };
+        Ok(Some(Pruned {
+            kept,
+            clique_size: found.members.len(),
+            noise_bound: found.noise_bound,
+            derived: coarse_bound.is_some(),
+            coarse_bound,
+            proven_maximum: false,
+            nodes: 0,
+            runner_up: found.runner_up,
+            warning: None,
+            sample_size: Some(found.sample_size),
+        }))
     }
 
     /// The two passes of the derived bound (module docs): the graph, its clique,
@@ -280,10 +417,8 @@ impl CliquePruning {
         &self,
         pairs: &[PointPair],
         usable: &[bool],
+        spread: f64,
     ) -> Result<(ConsistencyGraph, CliqueResult, f64, Option<f64>), RegistrationError> {
-        let spread = robust_spread(pairs, usable);
-        // Coincident points: any positive bound; the diagnostics report the set.
-        let spread = if spread > 0.0 { spread } else { 1.0 };
         let coarse = COARSE_FRACTION * spread;
         let coarse_graph =
             ConsistencyGraph::build(pairs, PairBounds::Uniform(coarse), Some(usable))?;
@@ -394,6 +529,10 @@ pub(crate) fn annotate(mut fit: Fit, pruned: &Pruned) -> Fit {
         if let Some(coarse) = pruned.coarse_bound {
             extra.insert("clique_coarse_bound".into(), coarse);
         }
+        extra.insert(
+            "clique_sample_size".into(),
+            pruned.sample_size.unwrap_or(0) as f64,
+        );
     }
     if let Some(warning) = &pruned.warning {
         fit.warnings.push(warning.clone());
