@@ -2,8 +2,13 @@
 //! 0.1 mm noise, uniform gross outliers; `Contaminated::shuffled`), group
 //! `clique/1000-pairs`:
 //!
-//! - `clique-99pct` beside `ransac-50pct` (the target: within 20×);
-//! - `clique-50pct` beside `ransac-50pct` (target: within 3×);
+//! - `clique-99pct` beside `ransac-50pct` (the target: within 20×)
+//!   and beside `ransac-given-50pct`, RANSAC with its threshold given (1 mm,
+//!   the bound), which skips the scale search from the data that the
+//!   default runs and is the faster baseline;
+//! - `clique-50pct` beside `ransac-50pct` (target: within 3×), and
+//!   `clique-full-50pct`, the same with `search=full` (the proven maximum of the
+//!   full graph, where the default samples a subgraph);
 //! - the two stages of the clique at 99 %: building the consistency graph at the
 //!   derived bound, and its maximum clique.
 //!
@@ -24,7 +29,8 @@ use framereg_bench::scenario::Contaminated;
 use framereg_core::Estimator;
 use framereg_estimators::robust::consistency_graph::{ConsistencyGraph, PairBounds};
 use framereg_estimators::robust::max_clique::{DEFAULT_MAX_NODES, maximum_clique};
-use framereg_estimators::robust::{Clique, Ransac};
+use framereg_estimators::robust::prune::CliqueSearch;
+use framereg_estimators::robust::{Clique, CliqueParams, Ransac, RansacParams};
 
 fn groups(c: &mut Criterion) {
     let half = Contaminated::shuffled(1000, 0.5, 1);
@@ -35,8 +41,16 @@ fn groups(c: &mut Criterion) {
     group.bench_function("ransac-50pct", |b| {
         b.iter(|| ransac.estimate(black_box(&half.problem())).unwrap())
     });
+    let given = Ransac::new(RansacParams::default().with_threshold(1.0)).unwrap();
+    group.bench_function("ransac-given-50pct", |b| {
+        b.iter(|| given.estimate(black_box(&half.problem())).unwrap())
+    });
     group.bench_function("clique-50pct", |b| {
         b.iter(|| clique.estimate(black_box(&half.problem())).unwrap())
+    });
+    let full = Clique::new(CliqueParams::default().with_search(CliqueSearch::Full)).unwrap();
+    group.bench_function("clique-full-50pct", |b| {
+        b.iter(|| full.estimate(black_box(&half.problem())).unwrap())
     });
     group.bench_function("clique-99pct", |b| {
         b.iter(|| clique.estimate(black_box(&most.problem())).unwrap())
@@ -56,18 +70,27 @@ fn groups(c: &mut Criterion) {
 fn print_ratios() {
     let half = Contaminated::shuffled(1000, 0.5, 1);
     let most = Contaminated::shuffled(1000, 0.99, 2);
+    let given = Ransac::new(RansacParams::default().with_threshold(1.0)).unwrap();
     let ransac = || {
         black_box(Ransac::default().estimate(&half.problem()).unwrap());
     };
+    let ransac_given = || {
+        black_box(given.estimate(&half.problem()).unwrap());
+    };
     for (name, data) in [("99", &most), ("50", &half)] {
-        let timing = RatioTimer::new(30).compare(
-            (3, || {
-                black_box(Clique::default().estimate(&data.problem()).unwrap());
-            }),
-            (10, ransac),
-        );
+        let clique = || {
+            black_box(Clique::default().estimate(&data.problem()).unwrap());
+        };
+        let timing = RatioTimer::new(30).compare((3, clique), (10, ransac_given));
         println!(
-            "ratio clique-{name}pct / ransac-50pct: {:.1} ({:.0} us / {:.0} us)",
+            "ratio clique-{name}pct / ransac-given-50pct: {:.1} ({:.0} us / {:.0} us)",
+            timing.ratio(),
+            timing.a_micros,
+            timing.b_micros
+        );
+        let timing = RatioTimer::new(10).compare((3, clique), (3, ransac));
+        println!(
+            "ratio clique-{name}pct / ransac-50pct: {:.2} ({:.0} us / {:.0} us)",
             timing.ratio(),
             timing.a_micros,
             timing.b_micros

@@ -36,6 +36,7 @@ use framereg_core::{PointPair, RegistrationError};
 use rayon::prelude::*;
 
 use super::common::median_references;
+use super::consistency_screen::{Screen, pack};
 
 /// Up to this many pairs the graph is a dense bit matrix (32 MiB at the limit);
 /// beyond it, sorted adjacency lists.
@@ -95,7 +96,7 @@ pub struct ConsistencyGraph {
 }
 
 /// The pairs as offsets from each frame's median, one column per coordinate.
-struct Columns {
+pub(super) struct Columns {
     source: [Vec<f64>; 3],
     target: [Vec<f64>; 3],
 }
@@ -170,6 +171,8 @@ impl Columns {
 /// One row's upper triangle: what [`UpperRow::fill`] writes.
 struct UpperRow<'a> {
     columns: &'a Columns,
+    /// The `f32` screen of the same columns, when they could be scaled.
+    screen: Option<&'a Screen>,
     half_widths: &'a [f64],
     /// The columns that may be set (the usable pairs, or the row of a looser
     /// graph): the result is masked by them, and their zero words skipped.
@@ -187,6 +190,7 @@ impl UpperRow<'_> {
     fn fill(&self, row: &mut [u64]) {
         let (i, n) = (self.i, self.n);
         let mut flags = [0u8; 64];
+        let mut doubtful = [0u8; 64];
         for w in (i + 1) / 64..row.len() {
             if self.usable_words[w] == 0 {
                 row[w] = 0;
@@ -208,12 +212,28 @@ impl UpperRow<'_> {
                 row[w] = word;
                 continue;
             }
-            self.columns
-                .consistent_run(i, start, end, self.half_widths, &mut flags);
-            let mut packed = 0u64;
-            for (k, &flag) in flags[..end - start].iter().enumerate() {
-                packed |= u64::from(flag) << k;
-            }
+            let len = end - start;
+            let packed = match self.screen {
+                Some(screen) => {
+                    screen.run(i, start, end, &mut flags, &mut doubtful);
+                    let mut packed = pack(&flags, len);
+                    let mut left = pack(&doubtful, len);
+                    // The pairs near the bound: the exact test.
+                    while left != 0 {
+                        let bit = left.trailing_zeros() as usize;
+                        left &= left - 1;
+                        let j = start + bit;
+                        let tolerance = self.half_widths[i] + self.half_widths[j];
+                        packed |= u64::from(self.columns.consistent(i, j, tolerance)) << bit;
+                    }
+                    packed
+                }
+                None => {
+                    self.columns
+                        .consistent_run(i, start, end, self.half_widths, &mut flags);
+                    pack(&flags, len)
+                }
+            };
             row[w] = (packed << (start - 64 * w)) & self.usable_words[w];
         }
     }
@@ -343,10 +363,26 @@ impl ConsistencyGraph {
         usable: Option<&[bool]>,
         representation: Representation,
     ) -> Result<Self, RegistrationError> {
+        Self::build_screened(pairs, bounds, usable, representation, true)
+    }
+
+    /// [`build_as`](Self::build_as), the dense rows through the `f32` screen
+    /// ([`consistency_screen`](super::consistency_screen)) or by the `f64` test
+    /// alone: the same graph either way.
+    fn build_screened(
+        pairs: &[PointPair],
+        bounds: PairBounds<'_>,
+        usable: Option<&[bool]>,
+        representation: Representation,
+        screened: bool,
+    ) -> Result<Self, RegistrationError> {
         let n = pairs.len();
         check_bounds(n, bounds, usable)?;
         let columns = Columns::new(pairs);
         let half_widths = half_widths(n, bounds);
+        let screen = screened
+            .then(|| Screen::new(&columns.source, &columns.target, &half_widths))
+            .flatten();
         let tolerance = |i: usize, j: usize| half_widths[i] + half_widths[j];
         let counts = |i: usize| usable.is_none_or(|usable| usable[i]);
         let dense = match representation {
@@ -369,6 +405,7 @@ impl ConsistencyGraph {
                     simd.fill(
                         &UpperRow {
                             columns: &columns,
+                            screen: screen.as_ref(),
                             half_widths: &half_widths,
                             usable_words: &usable_words,
                             i,
@@ -450,6 +487,7 @@ impl ConsistencyGraph {
         check_bounds(n, bounds, None)?;
         let columns = Columns::new(pairs);
         let half_widths = half_widths(n, bounds);
+        let screen = Screen::new(&columns.source, &columns.target, &half_widths);
         let tolerance = |i: usize, j: usize| half_widths[i] + half_widths[j];
         let adjacency = match &self.adjacency {
             Adjacency::Dense { words, bits } => {
@@ -462,6 +500,7 @@ impl ConsistencyGraph {
                     simd.fill(
                         &UpperRow {
                             columns: &columns,
+                            screen: screen.as_ref(),
                             half_widths: &half_widths,
                             usable_words: &bits[i * words..(i + 1) * words],
                             i,
@@ -691,6 +730,91 @@ fn check_bounds(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The `f32` screen gives the graph of the `f64` test alone, bit for bit,
+    /// on data whose distance differences sit on the bound (to 1e-9 of it and
+    /// exactly), at the scale of a work cell and far from it.
+    #[test]
+    fn the_screened_graph_is_the_exact_one_even_at_the_bound() {
+        let mut state = 0x9E37_79B9_7F4A_7C15u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for (trial, scale) in [1.0, 1e3, 1e-6, 3e9].into_iter().enumerate() {
+            let n = 300;
+            let bound = 0.7 * scale;
+            let mut pairs: Vec<PointPair> = Vec::with_capacity(n);
+            for i in 0..n {
+                let p = [
+                    next() * scale * 1e3,
+                    next() * scale * 1e3,
+                    next() * scale * 1e3,
+                ];
+                let q = if i % 3 == 0 || pairs.is_empty() {
+                    // Moved by a translation: consistent with the others like it.
+                    [p[0] + 5.0 * scale, p[1], p[2]]
+                } else {
+                    // Stretched away from pair 0 so that the distance to it
+                    // differs by exactly 2·bound, or by it ± 1e-9 of it.
+                    let anchor = pairs[0];
+                    let offset = [
+                        p[0] - anchor.source.x,
+                        p[1] - anchor.source.y,
+                        p[2] - anchor.source.z,
+                    ];
+                    let length = (offset[0].powi(2) + offset[1].powi(2) + offset[2].powi(2)).sqrt();
+                    let wiggle = [0.0, 1e-9, -1e-9][i % 3] * bound;
+                    let stretch = (length + 2.0 * bound + wiggle) / length;
+                    [
+                        anchor.target.x + offset[0] * stretch,
+                        anchor.target.y + offset[1] * stretch,
+                        anchor.target.z + offset[2] * stretch,
+                    ]
+                };
+                pairs.push(PointPair::from_arrays(p, q));
+            }
+            let per_pair: Vec<f64> = (0..n)
+                .map(|i| bound * (0.5 + (i % 7) as f64 / 7.0))
+                .collect();
+            for bounds in [PairBounds::Uniform(bound), PairBounds::PerPair(&per_pair)] {
+                let exact = ConsistencyGraph::build_screened(
+                    &pairs,
+                    bounds,
+                    None,
+                    Representation::Dense,
+                    false,
+                )
+                .unwrap();
+                let screened = ConsistencyGraph::build_screened(
+                    &pairs,
+                    bounds,
+                    None,
+                    Representation::Dense,
+                    true,
+                )
+                .unwrap();
+                assert_eq!(screened, exact, "trial {trial}");
+                let sparse =
+                    ConsistencyGraph::build_as(&pairs, bounds, None, Representation::Sparse)
+                        .unwrap();
+                assert_eq!(screened.edge_count(), sparse.edge_count(), "trial {trial}");
+                assert!(exact.edge_count() > 0, "trial {trial}");
+                // The restriction goes through the screen too.
+                let loose = ConsistencyGraph::build(&pairs, PairBounds::Uniform(3.0 * bound), None)
+                    .unwrap();
+                if let PairBounds::Uniform(_) = bounds {
+                    assert_eq!(
+                        loose.restricted(&pairs, bounds).unwrap(),
+                        exact,
+                        "trial {trial}"
+                    );
+                }
+            }
+        }
+    }
 
     #[test]
     fn the_squared_test_agrees_with_the_square_roots() {

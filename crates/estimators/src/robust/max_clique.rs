@@ -175,6 +175,7 @@ pub fn maximum_clique(
         aborted: false,
     };
     let mut local: Vec<usize> = Vec::new();
+    let mut clique: Vec<usize> = Vec::new();
     for (k, &v) in order.iter().enumerate() {
         if search.aborted {
             break;
@@ -191,11 +192,18 @@ pub fn maximum_clique(
         if local.len() < search.best_size {
             continue;
         }
-        let subgraph = BitGraph::induced(graph, &local);
         let found_before = search.best_size;
-        let mut clique = Vec::with_capacity(local.len());
-        let mut all = subgraph.full();
-        search.expand(&subgraph, 1, &mut clique, &mut all);
+        clique.clear();
+        if local.len() <= 64 {
+            // One word a row, on the stack: the same search without allocation.
+            let rows = induced_word_rows(graph, &local);
+            let all = u64::MAX >> (64 - local.len());
+            search.expand_word(&rows, 1, &mut clique, all);
+        } else {
+            let subgraph = BitGraph::induced(graph, &local);
+            let mut all = subgraph.full();
+            search.expand(&subgraph, 1, &mut clique, &mut all);
+        }
         if search.best_size > found_before {
             best = std::iter::once(v)
                 .chain(search.best_local.iter().map(|&i| local[i]))
@@ -404,6 +412,90 @@ impl Search {
     }
 }
 
+impl Search {
+    /// [`expand`](Self::expand) for a subproblem of at most 64 vertices, whose
+    /// rows and candidate sets are single words: the same nodes in the same
+    /// order, so the same clique and node count.
+    fn expand_word(
+        &mut self,
+        rows: &[u64; 64],
+        size: usize,
+        clique: &mut Vec<usize>,
+        mut candidates: u64,
+    ) {
+        if self.nodes >= self.max_nodes {
+            self.aborted = true;
+            return;
+        }
+        self.nodes += 1;
+        let mut order = [0u8; 64];
+        let mut colours = [0u8; 64];
+        let count = colour_word(rows, candidates, &mut order, &mut colours);
+        for k in (0..count).rev() {
+            if size + colours[k] as usize <= self.best_size {
+                return;
+            }
+            let v = order[k] as usize;
+            clique.push(v);
+            let next = candidates & rows[v];
+            if next == 0 {
+                if size + 1 > self.best_size {
+                    self.best_size = size + 1;
+                    self.best_local = clique.clone();
+                }
+            } else {
+                self.expand_word(rows, size + 1, clique, next);
+                if self.aborted {
+                    return;
+                }
+            }
+            clique.pop();
+            candidates &= !(1 << v);
+        }
+    }
+}
+
+/// The rows of the subgraph induced by `vertices` (at most 64), one word each.
+fn induced_word_rows(graph: &ConsistencyGraph, vertices: &[usize]) -> [u64; 64] {
+    let mut rows = [0u64; 64];
+    for a in 0..vertices.len() {
+        for b in (a + 1)..vertices.len() {
+            if graph.is_adjacent(vertices[a], vertices[b]) {
+                rows[a] |= 1 << b;
+                rows[b] |= 1 << a;
+            }
+        }
+    }
+    rows
+}
+
+/// [`colour`] of a one-word candidate set into `order` and `colours`; returns
+/// how many were coloured.
+fn colour_word(
+    rows: &[u64; 64],
+    candidates: u64,
+    order: &mut [u8; 64],
+    colours: &mut [u8; 64],
+) -> usize {
+    let mut uncoloured = candidates;
+    let mut colour = 0u8;
+    let mut count = 0;
+    while uncoloured != 0 {
+        colour += 1;
+        let mut class = uncoloured;
+        while class != 0 {
+            let v = class.trailing_zeros() as usize;
+            class &= class - 1;
+            uncoloured &= !(1 << v);
+            class &= !rows[v];
+            order[count] = v as u8;
+            colours[count] = colour;
+            count += 1;
+        }
+    }
+    count
+}
+
 /// A greedy sequential colouring of `candidates` (MCQ's bound): the vertices in
 /// colour order and, for each, the number of colours used up to it.
 fn colour(graph: &BitGraph, candidates: &[u64]) -> (Vec<usize>, Vec<usize>) {
@@ -491,6 +583,55 @@ mod tests {
                     }
                 }
             }
+        }
+    }
+
+    /// The one-word search visits the same nodes as the general one and finds
+    /// the same clique.
+    #[test]
+    fn the_word_search_is_the_general_search() {
+        let mut state = 0xD1B5_4A32_D192_ED03u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        for trial in 0..60 {
+            let size = 5 + trial % 60;
+            let density = 20 + (trial * 7) % 70; // percent
+            let mut word_rows = [0u64; 64];
+            for a in 0..size {
+                for b in (a + 1)..size {
+                    if next() % 100 < density as u64 {
+                        word_rows[a] |= 1 << b;
+                        word_rows[b] |= 1 << a;
+                    }
+                }
+            }
+            let general = BitGraph {
+                size,
+                words: 1,
+                rows: word_rows[..size].to_vec(),
+            };
+            let run = |word: bool| {
+                let mut search = Search {
+                    best_size: 1,
+                    best_local: Vec::new(),
+                    nodes: 0,
+                    max_nodes: DEFAULT_MAX_NODES,
+                    aborted: false,
+                };
+                let mut clique = Vec::new();
+                if word {
+                    search.expand_word(&word_rows, 1, &mut clique, u64::MAX >> (64 - size));
+                } else {
+                    let mut all = general.full();
+                    search.expand(&general, 1, &mut clique, &mut all);
+                }
+                (search.best_size, search.best_local, search.nodes)
+            };
+            assert_eq!(run(true), run(false), "trial {trial}");
         }
     }
 

@@ -111,6 +111,7 @@
 pub mod clique;
 pub(crate) mod common;
 pub mod consistency_graph;
+mod consistency_screen;
 pub mod contradiction;
 pub mod gnc;
 pub mod irls;
