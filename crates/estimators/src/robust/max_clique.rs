@@ -103,45 +103,7 @@ pub fn maximum_clique(
         })
         .collect();
 
-    // The greedy start, highest degree first, from vertices not already in the
-    // best clique (from a member it would mostly find the same one again).
-    let mut by_degree: Vec<usize> = (0..n).filter(|&v| !skip(v)).collect();
-    by_degree.sort_by(|&a, &b| degree[b].cmp(&degree[a]).then(a.cmp(&b)));
-    let mut best: Vec<usize> = by_degree.first().map(|&v| vec![v]).unwrap_or_default();
-    let mut in_best = vec![false; n];
-    let mut candidates: Vec<usize> = Vec::new();
-    for &v in &by_degree {
-        if degree[v] < best.len() {
-            break; // Sorted by degree: no later vertex is in a larger clique.
-        }
-        if in_best[v] {
-            continue;
-        }
-        candidates.clear();
-        candidates.extend(
-            graph
-                .neighbours(v)
-                .filter(|&u| !skip(u) && degree[u] >= best.len()),
-        );
-        let mut clique = vec![v];
-        while !candidates.is_empty() {
-            let (at, &u) = candidates
-                .iter()
-                .enumerate()
-                .max_by(|(ia, a), (ib, b)| degree[**a].cmp(&degree[**b]).then(ib.cmp(ia)))
-                .expect("not empty");
-            candidates.swap_remove(at);
-            clique.push(u);
-            candidates.retain(|&w| graph.is_adjacent(u, w));
-        }
-        if clique.len() > best.len() {
-            in_best.iter_mut().for_each(|x| *x = false);
-            for &u in &clique {
-                in_best[u] = true;
-            }
-            best = clique;
-        }
-    }
+    let mut best = greedy_start(graph, &skip, &degree, usize::MAX);
     let greedy_size = best.len();
 
     // Only the |best|-core can hold a larger clique: peel the rest (each peeled
@@ -218,6 +180,63 @@ pub fn maximum_clique(
         greedy_size,
         searched: remaining,
     }
+}
+
+/// The greedy clique of the module docs (step 1), from at most `max_starts`
+/// vertices (highest degree first, skipping members of the best so far).
+pub(crate) fn greedy_start(
+    graph: &ConsistencyGraph,
+    skip: &dyn Fn(usize) -> bool,
+    degree: &[usize],
+    max_starts: usize,
+) -> Vec<usize> {
+    let n = graph.len();
+    // Highest degree first, from vertices not already in the best clique (from
+    // a member it would mostly find the same one again).
+    let mut by_degree: Vec<usize> = (0..n).filter(|&v| !skip(v)).collect();
+    by_degree.sort_by(|&a, &b| degree[b].cmp(&degree[a]).then(a.cmp(&b)));
+    let mut best: Vec<usize> = by_degree.first().map(|&v| vec![v]).unwrap_or_default();
+    let mut in_best = vec![false; n];
+    let mut candidates: Vec<usize> = Vec::new();
+    let mut starts = 0;
+    for &v in &by_degree {
+        if degree[v] < best.len() {
+            break; // Sorted by degree: no later vertex is in a larger clique.
+        }
+        if in_best[v] {
+            continue;
+        }
+
+        if starts == max_starts {
+            break;
+        }
+        starts += 1;
+        candidates.clear();
+        candidates.extend(
+            graph
+                .neighbours(v)
+                .filter(|&u| !skip(u) && degree[u] >= best.len()),
+        );
+        let mut clique = vec![v];
+        while !candidates.is_empty() {
+            let (at, &u) = candidates
+                .iter()
+                .enumerate()
+                .max_by(|(ia, a), (ib, b)| degree[**a].cmp(&degree[**b]).then(ib.cmp(ia)))
+                .expect("not empty");
+            candidates.swap_remove(at);
+            clique.push(u);
+            candidates.retain(|&w| graph.is_adjacent(u, w));
+        }
+        if clique.len() > best.len() {
+            in_best.iter_mut().for_each(|x| *x = false);
+            for &u in &clique {
+                in_best[u] = true;
+            }
+            best = clique;
+        }
+    }
+    best
 }
 
 /// Which vertices survive peeling every vertex with fewer than `threshold`

@@ -27,10 +27,15 @@
 //!    median, the smaller of the two frames): 5 mm in a 1 m cell. It assumes
 //!    the noise is below that, which any registration worth doing meets. The
 //!    clique of this looser graph holds the inliers and perhaps a few chance
-//!    members: an outlier is consistent with a given pair with a probability of
-//!    about `4 c̄ / (the spread of the distances)` (a few percent at 5 mm in a
-//!    1 m cube), so chance cliques stay small while the inliers' grows with
-//!    their number.
+//!    members. It is the greedy clique (PMC's heuristic,
+//!    [`max_clique`](super::max_clique) step 1) from the [`COARSE_STARTS`]
+//!    pairs of highest degree, not a proven maximum: only its median residual
+//!    is used, which a chance member or a missed inlier barely moves, and the
+//!    inliers, consistent with each other besides their chance partners, have
+//!    the highest degrees. An outlier is consistent with a given pair with a
+//!    probability of about `4 c̄ / (the spread of the distances)` (a few
+//!    percent at 5 mm in a 1 m cube), so chance cliques stay small while the
+//!    inliers' grows with their number.
 //! 2. **The scale of that clique**: the Kabsch fit of its pairs, the median of
 //!    their residuals over 1.5382 (the median of a χ with three degrees of
 //!    freedom, so that it estimates the per-axis σ of Gaussian noise), inflated
@@ -72,11 +77,15 @@ use serde::{Deserialize, Serialize};
 
 use super::common::{CentredPairs, base_weight, require_positive};
 use super::consistency_graph::{ConsistencyGraph, PairBounds};
-use super::max_clique::{CliqueResult, DEFAULT_MAX_NODES, maximum_clique};
+use super::max_clique::{CliqueResult, DEFAULT_MAX_NODES, greedy_start, maximum_clique};
 use super::progressive::{self, FirstPass, sampled_clique};
 
 /// The coarse bound of the first pass, as a fraction of the robust spread.
 pub const COARSE_FRACTION: f64 = 0.01;
+
+/// The greedy clique of the coarse graph starts from at most this many of its
+/// highest-degree pairs.
+pub const COARSE_STARTS: usize = 64;
 
 /// The derived noise bound in estimated per-axis noise σ.
 pub const NOISE_BOUND_SCALES: f64 = 6.0;
@@ -422,8 +431,11 @@ impl CliquePruning {
         let coarse = COARSE_FRACTION * spread;
         let coarse_graph =
             ConsistencyGraph::build(pairs, PairBounds::Uniform(coarse), Some(usable))?;
-        let coarse_clique = maximum_clique(&coarse_graph, None, self.max_nodes);
-        let sigma = clique_sigma(pairs, &coarse_clique.members);
+        // Only the clique's median residual is used: the greedy clique from the
+        // highest-degree vertices is enough (module docs, step 1).
+        let degree: Vec<usize> = (0..pairs.len()).map(|v| coarse_graph.degree(v)).collect();
+        let coarse_clique = greedy_start(&coarse_graph, &|_| false, &degree, COARSE_STARTS);
+        let sigma = clique_sigma(pairs, &coarse_clique);
         let bound = (NOISE_BOUND_SCALES * sigma).max(ROUNDING_FLOOR * spread);
         let graph = if bound <= coarse {
             coarse_graph.restricted(pairs, PairBounds::Uniform(bound))?
