@@ -19,9 +19,9 @@
 //!    `G(m, p)`, the expected number of cliques of `k` vertices would be
 //!    `C(m, k) p^(k(k−1)/2)`; the clique is taken as the inliers' when that is
 //!    below [`CHANCE_LIMIT`] (1e-9) and `k ≥` [`MIN_SAMPLE_CLIQUE`]. Otherwise
-//!    the sample grows: to twice its size, or to what the clique's share
-//!    `k / m` (an upper estimate of the inlier share) says is needed, whichever
-//!    is larger; and once that is over half the usable pairs, the full graph is
+//!    the sample grows: to twice its size, or to what the clique's excess over
+//!    the size of a chance clique (the smallest with an expected count below
+//!    one), taken as the sample's inliers, says is needed, whichever is larger; and once that is over half the usable pairs, the full graph is
 //!    built instead ([`sampled_clique`] returns `None`). The bound assumes
 //!    outliers independent of each other; outliers that share a motion are
 //!    caught by step 4.
@@ -162,10 +162,15 @@ pub(crate) fn sampled_clique(
         if k >= MIN_SAMPLE_CLIQUE && expected_chance_cliques(&graph, k) <= CHANCE_LIMIT {
             break (sample, chosen, graph, clique.members);
         }
-        // The clique holds at least the sample's inliers: k / size bounds their
-        // share, so this many pairs would be needed for a clique of the
-        // smallest accepted size (with a margin of a quarter).
-        let needed = (size as f64 * (MIN_SAMPLE_CLIQUE as f64 / k.max(1) as f64) * 1.25).ceil();
+        // The clique's excess over the size chance alone gives (at least one)
+        // estimates the sample's inliers, so this many pairs would be needed
+        // for a clique of the smallest accepted size (with a margin of a
+        // quarter). It only sets the next size: the full graph is exact.
+        let chance = (1..=size)
+            .find(|&c| expected_chance_cliques(&graph, c) < 1.0)
+            .unwrap_or(size);
+        let excess = k.saturating_sub(chance).max(1);
+        let needed = (size as f64 * (MIN_SAMPLE_CLIQUE as f64 / excess as f64) * 1.25).ceil();
         size = (2 * size).max(needed.min(available as f64) as usize);
     };
     let centred = CentredPairs::new(pairs, None);
