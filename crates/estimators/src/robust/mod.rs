@@ -42,8 +42,11 @@
 //! TEASER, 2021). `clique` always does this; `ransac`, `gnc` and `irls` do it
 //! with `prune=clique` ([`Ransac::with_prune`], [`Gnc::with_prune`],
 //! [`Irls::with_prune`]), which carries each of them to 99 % outliers. The
-//! graph's `n²/2` checks make it slower than sampling at low outlier rates
-//! (see the README's performance table). A second rigid motion shared by a
+//! full graph costs `n²/2` distance checks (screened in `f32`, eight lanes);
+//! where inliers are plentiful a seeded random subgraph decides instead
+//! ([`progressive`]: a clique of the graph, not proven maximum), so that
+//! pruning costs about a RANSAC run there (see the README's performance
+//! table); `search=full` always searches the full graph. A second rigid motion shared by a
 //! cluster of outliers is the hard case: the larger set is kept, and
 //! [`Warning::AmbiguousConsensus`](framereg_core::Warning::AmbiguousConsensus)
 //! says when the two are near the same size.
