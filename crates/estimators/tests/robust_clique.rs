@@ -67,6 +67,11 @@ fn recovers_the_inlier_set_from_fifty_to_ninety_nine_percent() {
                 rotation < 1e-4 && translation < 0.3,
                 "sampled {rate}: {rotation:e} rad, {translation:e} mm"
             );
+            // The rotation returned is a rotation: orthonormal, det +1.
+            let rotation = sampled.target_from_source.rotation.to_rotation_matrix();
+            let m = rotation.matrix();
+            assert!((m.transpose() * m - framereg_core::Matrix3::identity()).norm() < 1e-12);
+            assert!((m.determinant() - 1.0).abs() < 1e-12);
             let sample_size = extra(&sampled, "clique_sample_size");
             assert_eq!(
                 extra(&sampled, "clique_proven_maximum"),
@@ -236,6 +241,38 @@ fn a_second_rigid_motion_among_the_outliers() {
             ..
         }
     )));
+}
+
+/// A sampled result is a clique of the graph at its bound (every pair within
+/// `c̄` of one rigid motion: the triangle inequality), holds every inlier, and
+/// is not claimed to be maximum; the full search over the same pairs proves a
+/// clique of the same size.
+#[test]
+fn a_sampled_set_is_a_clique_of_the_graph_at_its_bound() {
+    for (rate, seed) in [(0.5, 3), (0.8, 4)] {
+        let data = Contaminated::new(600, rate, seed);
+        let pruned = CliquePruning::default().prune(&data.problem()).unwrap();
+        assert!(pruned.sample_size.is_some_and(|m| m < 300), "{rate}");
+        assert!(!pruned.proven_maximum && pruned.derived);
+        assert_eq!(pruned.kept, data.inliers, "{rate}");
+        let graph =
+            ConsistencyGraph::build(&data.pairs, PairBounds::Uniform(pruned.noise_bound), None)
+                .unwrap();
+        let members: Vec<usize> = (0..600).filter(|&i| pruned.kept[i]).collect();
+        for (a, &i) in members.iter().enumerate() {
+            for &j in &members[a + 1..] {
+                assert!(graph.is_adjacent(i, j), "{rate}: {i} {j}");
+            }
+        }
+        let full = CliquePruning {
+            search: CliqueSearch::Full,
+            ..CliquePruning::default()
+        }
+        .prune(&data.problem())
+        .unwrap();
+        assert!(full.proven_maximum && full.sample_size.is_none());
+        assert_eq!(full.clique_size, pruned.clique_size, "{rate}");
+    }
 }
 
 #[test]
