@@ -22,7 +22,7 @@
 //!    the sample grows: to twice its size, or to what the clique's excess over
 //!    the size of a chance clique (the smallest with an expected count below
 //!    one), taken as the sample's inliers, says is needed, whichever is larger; and once that is over half the usable pairs, the full graph is
-//!    built instead ([`sampled_clique`] returns `None`). The bound assumes
+//!    built instead (the search returns no set). The bound assumes
 //!    outliers independent of each other; outliers that share a motion are
 //!    caught by step 4.
 //! 3. **From the subgraph's clique to all the pairs.** The Kabsch fit `T` of

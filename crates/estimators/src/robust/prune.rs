@@ -52,7 +52,7 @@
 //!
 //! # Sampled or full
 //! By default ([`CliqueSearch::Sampled`]) the clique is first grown from a
-//! seeded random subgraph ([`progressive`](super::progressive)): when its
+//! seeded random subgraph ([`progressive`]): when its
 //! clique is too large for chance, every pair within the bound of that
 //! clique's motion is kept (itself a clique of the graph, by the triangle
 //! inequality), without the `n²/2` checks of the full graph; the result is then
@@ -120,7 +120,7 @@ pub enum Prune {
 #[serde(rename_all = "kebab-case")]
 pub enum CliqueSearch {
     /// A seeded random subgraph first, the full graph when it cannot decide
-    /// (the default; [`progressive`](super::progressive)): a sampled result is
+    /// (the default; [`progressive`]): a sampled result is
     /// a clique of the graph but not proven maximum.
     #[default]
     Sampled,
@@ -243,7 +243,7 @@ pub struct Pruned {
     /// The size of the largest clique disjoint from the one kept. For a sampled
     /// result it is exact when the subgraph shows a disjoint clique of more than
     /// [`progressive::CHANCE_RUNNER_UP`] pairs, and otherwise the subgraph's
-    /// figure (chance size); [`progressive`](super::progressive), step 4.
+    /// figure (chance size); [`progressive`], step 4.
     pub runner_up: usize,
     /// The pairs of the random subgraph a sampled result was grown from; `None`
     /// when the full graph was searched.
@@ -364,7 +364,7 @@ impl CliquePruning {
         })
     }
 
-    /// The progressive subgraph's result ([`progressive`](super::progressive)),
+    /// The progressive subgraph's result ([`progressive`]),
     /// or `None` when the full graph must decide.
     fn sampled(
         &self,
