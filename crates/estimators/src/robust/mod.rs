@@ -42,8 +42,11 @@
 //! TEASER, 2021). `clique` always does this; `ransac`, `gnc` and `irls` do it
 //! with `prune=clique` ([`Ransac::with_prune`], [`Gnc::with_prune`],
 //! [`Irls::with_prune`]), which carries each of them to 99 % outliers. The
-//! graph's `n²/2` checks make it slower than sampling at low outlier rates
-//! (see the README's performance table). A second rigid motion shared by a
+//! full graph costs `n²/2` distance checks (screened in `f32`, eight lanes);
+//! where inliers are plentiful a seeded random subgraph decides instead
+//! ([`progressive`]: a clique of the graph, not proven maximum), so that
+//! pruning costs about a RANSAC run there (see the README's performance
+//! table); `search=full` always searches the full graph. A second rigid motion shared by a
 //! cluster of outliers is the hard case: the larger set is kept, and
 //! [`Warning::AmbiguousConsensus`](framereg_core::Warning::AmbiguousConsensus)
 //! says when the two are near the same size.
@@ -71,8 +74,8 @@
 //! The modules underneath are public for composite methods and benchmarks:
 //! [`sampler`] (a seeded, splittable PRNG and minimal samples), [`scoring`] (the
 //! MSAC pass), [`kernels`] (the M-estimator losses), [`socp`] (the parameters
-//! of the cone-program scheme), and [`consistency_graph`], [`max_clique`] and
-//! [`prune`] (the pruning).
+//! of the cone-program scheme), and [`consistency_graph`], [`max_clique`],
+//! [`progressive`] and [`prune`] (the pruning).
 //!
 //! [`Registration::inliers`]: framereg_core::Registration::inliers
 //! [`Registration::weights`]: framereg_core::Registration::weights
@@ -111,6 +114,7 @@
 pub mod clique;
 pub(crate) mod common;
 pub mod consistency_graph;
+mod consistency_screen;
 pub mod contradiction;
 pub mod gnc;
 pub mod irls;
@@ -120,6 +124,7 @@ pub mod l1;
 pub mod max_clique;
 #[cfg(feature = "convex")]
 pub mod minimax;
+pub mod progressive;
 pub mod prune;
 pub mod ransac;
 pub mod sampler;
