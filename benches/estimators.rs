@@ -6,6 +6,7 @@
 //! cargo bench --bench estimators
 //! cargo bench --bench estimators -- kabsch-vs-plain-nalgebra
 //! cargo bench --bench estimators -- bandwidth
+//! cargo bench --bench estimators -- kernel-pass-1000
 //! cargo bench --bench estimators -- crossover
 //! cargo bench --bench estimators -- minimal
 //! cargo bench --bench estimators -- 'method/'
@@ -17,6 +18,11 @@
 //!   allocation-free kernel `kernels::kabsch`, and a plain nalgebra implementation
 //!   (centroids, a covariance loop, `Matrix3::svd`, the determinant fix); and the
 //!   rotation kernel alone against the SVD alone, on the same matrices.
+//! - `kernel-pass-1000` (1 000 pairs, in cache): the kernel's pass over the pairs
+//!   (`kernels::kabsch` and the moment pass `accumulate_cross_moments` alone)
+//!   against the plain nalgebra Kabsch of the same pairs, at the size of RANSAC
+//!   refits, local zones and Monte Carlo trials; with the cheap `fit` and the
+//!   rich `estimate` through `&dyn Estimator` beside them.
 //! - `bandwidth` (10⁵ and 10⁶ pairs): the kernel against the floor of reading the
 //!   pairs once (summing all six coordinates, 48 bytes a pair): on one thread,
 //!   plainly and with the kernel's software prefetch, and with rayon (prefetching).
@@ -44,7 +50,9 @@ use framereg_core::{
 };
 use framereg_estimators::Kabsch;
 use framereg_estimators::kernels;
-use framereg_estimators::parallel::{PARALLEL_CROSSOVER, Parallelism, accumulate_moments_with};
+use framereg_estimators::parallel::{
+    PARALLEL_CROSSOVER, Parallelism, accumulate_cross_moments, accumulate_moments_with,
+};
 use framereg_estimators::registry::create;
 use framereg_estimators::rotation::best_rotation;
 use framereg_estimators::three_point::three_point_transform;
@@ -210,6 +218,50 @@ fn kabsch_vs_plain_nalgebra(c: &mut Criterion) {
     group.finish();
 }
 
+fn kernel_pass_1000(c: &mut Criterion) {
+    const SETS: usize = 8;
+    const COUNT: usize = 1000;
+    let mut rng = ChaCha8Rng::seed_from_u64(0x5EED_0006);
+    // Eight sets of 48 kB each: 384 kB, in L2/L3 between calls.
+    let sets: Vec<Vec<PointPair>> = (0..SETS).map(|_| noisy_pairs(&mut rng, COUNT)).collect();
+    let kabsch = Kabsch::new();
+    let method: &dyn Estimator = &kabsch;
+    let mut group = c.benchmark_group("kernel-pass-1000");
+    group.throughput(Throughput::Elements(COUNT as u64));
+    let mut next = 0;
+    group.bench_function("plain-nalgebra", |b| {
+        b.iter(|| {
+            next = (next + 1) % SETS;
+            black_box(plain_nalgebra(black_box(&sets[next])))
+        })
+    });
+    group.bench_function("kabsch-kernel", |b| {
+        b.iter(|| {
+            next = (next + 1) % SETS;
+            black_box(kernels::kabsch(black_box(&sets[next]), None));
+        })
+    });
+    group.bench_function("cross-moment-pass", |b| {
+        b.iter(|| {
+            next = (next + 1) % SETS;
+            black_box(accumulate_cross_moments(black_box(&sets[next]), None));
+        })
+    });
+    group.bench_function("dyn-fit", |b| {
+        b.iter(|| {
+            next = (next + 1) % SETS;
+            black_box(method.fit(&Problem::new(black_box(&sets[next]))))
+        })
+    });
+    group.bench_function("dyn-estimate", |b| {
+        b.iter(|| {
+            next = (next + 1) % SETS;
+            black_box(method.estimate(&Problem::new(black_box(&sets[next]))))
+        })
+    });
+    group.finish();
+}
+
 fn bandwidth(c: &mut Criterion) {
     let mut rng = ChaCha8Rng::seed_from_u64(0x5EED_0002);
     let mut group = c.benchmark_group("bandwidth");
@@ -356,6 +408,6 @@ criterion_group! {
         .sample_size(30)
         .warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(2));
-    targets = kabsch_vs_plain_nalgebra, minimal, bandwidth, crossover, methods
+    targets = kabsch_vs_plain_nalgebra, kernel_pass_1000, minimal, bandwidth, crossover, methods
 }
 criterion_main!(benches);

@@ -100,6 +100,19 @@ pub trait Estimator: Send + Sync + std::fmt::Debug {
     /// See [`RegistrationError`].
     fn fit(&self, problem: &Problem<'_>) -> Result<Fit, RegistrationError>;
 
+    /// [`fit`](Self::fit) as [`estimate`](Self::estimate) calls it: the same
+    /// fit to the bit, with [`Fit::moments`] when the method can take every
+    /// moment the pre-fit diagnostics read in its own pass over the pairs (so
+    /// that `estimate` reads the pairs once). By default `fit` itself; a method
+    /// whose cheap `fit` takes fewer moments than the diagnostics read (Kabsch
+    /// takes only the cross moments) overrides it.
+    ///
+    /// # Errors
+    /// Those of [`fit`](Self::fit).
+    fn fit_for_estimate(&self, problem: &Problem<'_>) -> Result<Fit, RegistrationError> {
+        self.fit(problem)
+    }
+
     /// Estimates the registration with every diagnostic (see the trait docs).
     ///
     /// # Errors
@@ -116,7 +129,7 @@ pub trait Estimator: Send + Sync + std::fmt::Debug {
 ///    two first ([`crate::scaling`]), and the registration scaled back; one
 ///    whose spread lies outside [`SUPPORTED_SPREAD`](crate::scaling::SUPPORTED_SPREAD)
 ///    is [`RegistrationError::OutOfRange`].
-/// 1. Fit. On a fit error the input checks and the pre-fit diagnostics speak first
+/// 1. Fit ([`Estimator::fit_for_estimate`]). On a fit error the input checks and the pre-fit diagnostics speak first
 ///    (a degenerate set is reported as such, not as whatever the fit made of it).
 /// 2. The pre-fit [`Diagnostics`] of the method's [`PrefitPolicy`], on the fit's
 ///    moments when it took them (one pass over the pairs, not two).
@@ -170,7 +183,7 @@ fn estimate_as_given<E: Estimator + ?Sized>(
         .map(|weights| with_other_weights(problem, weights));
     let judged = floored_problem.as_ref().unwrap_or(problem);
     let fit = match estimator
-        .fit(problem)
+        .fit_for_estimate(problem)
         .and_then(|fit| finite_fit_or_error(fit, judged, scale_model))
     {
         Ok(fit) => fit,

@@ -97,6 +97,90 @@ pub struct ProblemScale {
     pub comfortable: bool,
 }
 
+/// The larger of `a` and `b`, as one `maxsd` (`f64::max` also orders NaN,
+/// at about four instructions): `a` when `b` is NaN, which
+/// [`CoordinateSurvey::of`] reports through its finiteness flag instead.
+#[inline(always)]
+fn larger(a: f64, b: f64) -> f64 {
+    if b > a { b } else { a }
+}
+
+/// What [`ProblemScale::of`] reads off the pairs in its one pass.
+struct CoordinateSurvey {
+    /// The largest `|c − reference|` over the pairs of positive weight, by frame.
+    extents: [f64; 2],
+    /// The largest `|c|` over every pair.
+    largest_coordinate: f64,
+    /// The largest weight (1 unweighted).
+    largest_weight: f64,
+    /// Whether every coordinate and weight is finite (a weight missing for a
+    /// pair counts as not finite).
+    finite: bool,
+}
+
+impl CoordinateSurvey {
+    /// The survey of `pairs` (with `weights` when `WEIGHTED`). Branch-free, with
+    /// one running maximum per coordinate: the maxima are exact whatever the
+    /// order, so they are those of the pair-by-pair scan it replaces (which
+    /// took about 190 instructions a pair at 32 pairs, three times the fit's
+    /// whole moment pass; BENCHMARKS.md).
+    #[inline(always)]
+    fn of<const WEIGHTED: bool>(
+        pairs: &[PointPair],
+        weights: &[f64],
+        reference: &PointPair,
+    ) -> Self {
+        let origin = [
+            reference.source.x,
+            reference.source.y,
+            reference.source.z,
+            reference.target.x,
+            reference.target.y,
+            reference.target.z,
+        ];
+        let mut extent = [0.0_f64; 6];
+        let mut largest = [0.0_f64; 6];
+        let mut nan_if_not_finite = [0.0_f64; 6];
+        let mut largest_weight = if WEIGHTED { 0.0_f64 } else { 1.0 };
+        let mut finite = !WEIGHTED || weights.len() >= pairs.len();
+        for (index, pair) in pairs.iter().enumerate() {
+            let weight = if WEIGHTED {
+                weights.get(index).copied().unwrap_or(0.0)
+            } else {
+                1.0
+            };
+            finite &= weight.is_finite();
+            largest_weight = larger(largest_weight, weight);
+            let counts = weight > 0.0;
+            let coordinates = [
+                pair.source.x,
+                pair.source.y,
+                pair.source.z,
+                pair.target.x,
+                pair.target.y,
+                pair.target.z,
+            ];
+            for k in 0..6 {
+                let c = coordinates[k];
+                // 0 for a finite coordinate, NaN otherwise (one product and
+                // one sum, where `is_finite` costs a comparison and a branch).
+                nan_if_not_finite[k] += c * 0.0;
+                largest[k] = larger(largest[k], c.abs());
+                let distance = (c - origin[k]).abs();
+                extent[k] = larger(extent[k], if counts { distance } else { 0.0 });
+            }
+        }
+        finite &= nan_if_not_finite.iter().all(|x| *x == 0.0);
+        let frame = |e: &[f64; 6], f: usize| e[3 * f].max(e[3 * f + 1]).max(e[3 * f + 2]);
+        Self {
+            extents: [frame(&extent, 0), frame(&extent, 1)],
+            largest_coordinate: frame(&largest, 0).max(frame(&largest, 1)),
+            largest_weight,
+            finite,
+        }
+    }
+}
+
 impl ProblemScale {
     /// No scaling.
     pub const IDENTITY: Self = Self {
@@ -127,30 +211,16 @@ impl ProblemScale {
         let pairs = problem.pairs();
         let weights = problem.weights();
         let reference = PairMoments::default_reference_pair(pairs, weights);
-        let mut extents = [0.0_f64; 2];
-        let mut largest_coordinate = 0.0_f64;
-        let mut largest_weight = 0.0_f64;
-        let mut finite = true;
-        for (index, pair) in pairs.iter().enumerate() {
-            let weight = weights.map_or(1.0, |w| w.get(index).copied().unwrap_or(f64::NAN));
-            finite &= weight.is_finite();
-            for (frame, (point, origin)) in [
-                (&pair.source, &reference.source),
-                (&pair.target, &reference.target),
-            ]
-            .into_iter()
-            .enumerate()
-            {
-                for (c, o) in point.iter().zip(origin.iter()) {
-                    finite &= c.is_finite();
-                    largest_coordinate = largest_coordinate.max(c.abs());
-                    if weight > 0.0 {
-                        extents[frame] = extents[frame].max((c - o).abs());
-                    }
-                }
-            }
-            largest_weight = largest_weight.max(weight);
-        }
+        let survey = match weights {
+            None => CoordinateSurvey::of::<false>(pairs, &[], reference),
+            Some(weights) => CoordinateSurvey::of::<true>(pairs, weights, reference),
+        };
+        let CoordinateSurvey {
+            extents,
+            largest_coordinate,
+            largest_weight,
+            finite,
+        } = survey;
         let in_range = |x: f64| x == 0.0 || COMFORTABLE.contains(&x);
         if !finite || pairs.is_empty() {
             return Self::IDENTITY;

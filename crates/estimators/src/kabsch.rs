@@ -117,8 +117,21 @@ impl Estimator for Kabsch {
     }
 
     /// In scaled coordinates ([`framereg_core::scaling`]) when the spread or the
-    /// weights are far from 1.
+    /// weights are far from 1. One pass for the cross moments only (the kernel's
+    /// pass), from which the fit is formed as [`fit_moments`] forms it from the
+    /// full moments: the same bits as [`fit_for_estimate`](Self::fit_for_estimate).
     fn fit(&self, problem: &Problem<'_>) -> Result<Fit, RegistrationError> {
+        fit_in_scaled_coordinates(problem, self.min_pairs(), true, |problem| {
+            problem.validate(self.min_pairs())?;
+            let moments =
+                accumulate_rigid_moments(problem.pairs(), problem.weights(), self.parallelism);
+            Ok(fit_cross_moments_as_full(&moments).to_fit())
+        })
+    }
+
+    /// [`fit`](Self::fit) with the full moments (the scatter sums too, taken in
+    /// the same pass), which the diagnostics of `estimate` reuse.
+    fn fit_for_estimate(&self, problem: &Problem<'_>) -> Result<Fit, RegistrationError> {
         fit_in_scaled_coordinates(problem, self.min_pairs(), true, |problem| {
             problem.validate(self.min_pairs())?;
             let moments =
@@ -126,6 +139,23 @@ impl Estimator for Kabsch {
             Ok(fit_moments(&moments).to_fit().with_moments(moments))
         })
     }
+}
+
+/// [`fit_moments`] from the cross moments alone, with the same bits: the inner
+/// loops take the cross sums with the same operations whether or not they take
+/// the scatters too ([`crate::parallel`]), and the centroids and the
+/// cross-covariance are formed here with the divisions of
+/// [`PairMoments`](framereg_core::PairMoments) (the kernel's
+/// [`fit_cross_moments`] multiplies by one reciprocal instead, which differs in
+/// the last bits).
+#[inline(always)]
+fn fit_cross_moments_as_full(moments: &CrossMoments) -> RigidFit {
+    rigid_fit(
+        best_rotation(&moments.cross_covariance()),
+        moments.source_centroid(),
+        moments.target_centroid(),
+        moments.weight_sum,
+    )
 }
 
 /// A least-squares rigid fit without diagnostics: what the hot path writes.
@@ -323,6 +353,58 @@ fn rigid_fit(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The cheap `fit` (cross moments only) and the `fit` that `estimate` calls
+    /// (the full moments) give the same bits, weighted or not, on one block,
+    /// many, and the parallel tree.
+    #[test]
+    fn the_cheap_fit_has_the_bits_of_the_full_moment_fit() {
+        use framereg_core::Problem;
+        for count in [3usize, 32, 257, 1000, 70_000] {
+            let pairs: Vec<PointPair> = (0..count)
+                .map(|i| {
+                    let f = i as f64;
+                    let p = [
+                        1e3 * (0.37 * f).sin(),
+                        2e3 + 1e3 * (0.71 * f).cos(),
+                        1e3 * (0.13 * f).sin(),
+                    ];
+                    let q = [
+                        -p[1] + 5.0 + 1e-3 * (3.1 * f).sin(),
+                        p[0] - 3.0,
+                        p[2] + 1e-3 * (5.3 * f).cos(),
+                    ];
+                    PointPair::from_arrays(p, q)
+                })
+                .collect();
+            let weights: Vec<f64> = (0..count).map(|i| 0.5 + (i % 7) as f64).collect();
+            for weighted in [false, true] {
+                let mut problem = Problem::new(&pairs);
+                if weighted {
+                    problem = problem.with_weights(&weights);
+                }
+                for parallelism in [Parallelism::Sequential, Parallelism::Parallel] {
+                    let kabsch = Kabsch::new().with_parallelism(parallelism);
+                    let cheap = kabsch.fit(&problem).unwrap();
+                    let full = kabsch.fit_for_estimate(&problem).unwrap();
+                    assert!(cheap.moments.is_none() && full.moments.is_some());
+                    assert_eq!(
+                        cheap.target_from_source, full.target_from_source,
+                        "{count} {weighted}"
+                    );
+                    assert_eq!(cheap.singular_values, full.singular_values);
+                    assert_eq!(cheap.reflection, full.reflection);
+                    let rotation = cheap.target_from_source.rotation.to_rotation_matrix();
+                    let matrix = rotation.matrix();
+                    assert!(
+                        (matrix.transpose() * matrix - framereg_core::Matrix3::identity()).norm()
+                            < 1e-14
+                    );
+                    assert!((matrix.determinant() - 1.0).abs() < 1e-14);
+                }
+            }
+        }
+    }
 
     #[test]
     fn empty_input_is_not_finite_and_does_not_panic() {
