@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use serde::Serialize;
 
-use framereg::core::{LengthUnit, Point3, PointPair, Vector3, unit_label};
+use framereg::core::{LengthUnit, Point3, PointPair, UnitMixUp, Vector3, unit_label};
 use framereg::pose::PoseConvention;
 use framereg_acquire::ParseErrorKind;
 use framereg_acquire::tool_pose::{
@@ -379,11 +379,12 @@ fn spread_warning(pairs: &[PointPair], robot: &str, world: &str) -> Option<Strin
     if (1.0 / SPREAD_RATIO_WARNING..=SPREAD_RATIO_WARNING).contains(&ratio) {
         return None;
     }
-    let units = if (500.0..=2000.0).contains(&ratio) || (0.0005..=0.002).contains(&ratio) {
-        " (about 1000: metres and millimetres?)"
-    } else {
-        ""
-    };
+    let units = UnitMixUp::explaining(ratio).map_or_else(String::new, |mix_up| {
+        format!(
+            " ({})",
+            mix_up.describe("the robot tool points", "the world points")
+        )
+    });
     Some(format!(
         "the world points ({world}) spread {}x as far as the robot tool points ({robot}): RMS \
          distance from their centroid {} vs {}{units}; a rigid registration needs both in one \
@@ -490,6 +491,10 @@ mod tests {
             .collect();
         let w = spread_warning(&pairs, "r", "w").unwrap();
         assert!(w.contains("1000.000x") && w.contains("millimetres"), "{w}");
+        assert!(
+            w.contains("the robot tool points in metres, the world points in millimetres?"),
+            "{w}"
+        );
         let same: Vec<PointPair> = pairs
             .iter()
             .map(|p| PointPair::new(p.target, p.target))

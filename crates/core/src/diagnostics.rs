@@ -23,6 +23,7 @@ use crate::geometry::PointSetGeometry;
 use crate::moments::PairMoments;
 use crate::problem::Problem;
 use crate::reflection::ReflectionReport;
+use crate::unit::UnitMixUp;
 
 /// Above this relative distance disagreement (over the source RMS spread) the
 /// rigid-consistency check warns.
@@ -209,9 +210,8 @@ impl fmt::Display for Warning {
                     f,
                     "the target points spread {ratio:.6} times as far as the source points"
                 )?;
-                let hint = unit_hint(*ratio);
-                if let Some(hint) = hint {
-                    write!(f, " ({hint})")?;
+                if let Some(mix_up) = UnitMixUp::explaining(*ratio) {
+                    write!(f, " ({mix_up})")?;
                 }
                 f.write_str("; a rigid fit cannot absorb that — check the units or use umeyama")
             }
@@ -281,22 +281,6 @@ impl fmt::Display for Warning {
                  one; check which set is the true one"
             ),
         }
-    }
-}
-
-/// A guess at the unit mix-up behind a spread ratio.
-fn unit_hint(ratio: f64) -> Option<&'static str> {
-    let near = |value: f64| (ratio / value - 1.0).abs() < 0.05;
-    if near(1000.0) {
-        Some("source in metres, target in millimetres?")
-    } else if near(0.001) {
-        Some("source in millimetres, target in metres?")
-    } else if near(25.4) {
-        Some("source in inches, target in millimetres?")
-    } else if near(1.0 / 25.4) {
-        Some("source in millimetres, target in inches?")
-    } else {
-        None
     }
 }
 

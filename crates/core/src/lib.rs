@@ -120,7 +120,7 @@ pub use registration::Registration;
 pub use registration_file::{RegistrationFile, RegistrationFileError, RigidTransform};
 pub use residual_stats::ResidualStats;
 pub use triangle::TriangleGeometry;
-pub use unit::{LengthUnit, UNDECLARED, unit_label};
+pub use unit::{LengthUnit, UNDECLARED, UnitMixUp, unit_label};
 
 /// Compile-time check that the public data types can cross threads.
 const _: () = {

@@ -117,6 +117,21 @@ impl LengthUnit {
         }
     }
 
+    /// The unit's name in the plural, as messages write it: `millimetres`,
+    /// `metres`, `micrometres`, `inches`.
+    ///
+    /// ```
+    /// assert_eq!(framereg_core::LengthUnit::Inch.plural_name(), "inches");
+    /// ```
+    pub const fn plural_name(self) -> &'static str {
+        match self {
+            LengthUnit::Millimetre => "millimetres",
+            LengthUnit::Metre => "metres",
+            LengthUnit::Micrometre => "micrometres",
+            LengthUnit::Inch => "inches",
+        }
+    }
+
     /// One unit in metres (an inch is 25.4 mm exactly).
     ///
     /// ```
@@ -183,6 +198,128 @@ impl LengthUnit {
             extent,
             likely,
         })
+    }
+}
+
+/// Two length units mixed up between the frames of a data set: the target's
+/// numbers are about [`UnitMixUp::factor`] times the source's because the
+/// source is in one unit and the target in another. The one guess behind every
+/// "metres and millimetres?" hint: the spread warning of a registration
+/// (`Warning::SpreadMismatch`) and the spread check of `framereg pairs`.
+///
+/// ```
+/// use framereg_core::{LengthUnit, unit::UnitMixUp};
+/// // The target spreads 980 times as far as the source: metres against millimetres.
+/// let found = UnitMixUp::explaining(980.0).unwrap();
+/// assert_eq!((found.source, found.target), (LengthUnit::Metre, LengthUnit::Millimetre));
+/// assert_eq!(
+///     found.to_string(),
+///     "about 1000, as between metres and millimetres: the source in metres, the target \
+///      in millimetres?"
+/// );
+/// assert!(UnitMixUp::explaining(3.0).is_none());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct UnitMixUp {
+    /// The unit the source's numbers are likely in.
+    pub source: LengthUnit,
+    /// The unit the target's numbers are likely in.
+    pub target: LengthUnit,
+}
+
+impl UnitMixUp {
+    /// The mix-ups looked for, in the order they are tried: metres and
+    /// millimetres either way, inches and millimetres either way (the
+    /// conversions people forget; micrometres are rare enough to be declared).
+    pub const CANDIDATES: [UnitMixUp; 4] = [
+        UnitMixUp {
+            source: LengthUnit::Metre,
+            target: LengthUnit::Millimetre,
+        },
+        UnitMixUp {
+            source: LengthUnit::Millimetre,
+            target: LengthUnit::Metre,
+        },
+        UnitMixUp {
+            source: LengthUnit::Inch,
+            target: LengthUnit::Millimetre,
+        },
+        UnitMixUp {
+            source: LengthUnit::Millimetre,
+            target: LengthUnit::Inch,
+        },
+    ];
+
+    /// A ratio within this factor of a mix-up's [`factor`](Self::factor), either
+    /// way, is explained by it: the ratio of two spreads is the unit factor only
+    /// roughly once a wrong tool offset or a blunder changes one spread (a
+    /// factor 2 keeps 1000 and 25.4 well apart).
+    pub const WITHIN_FACTOR: f64 = 2.0;
+
+    /// How many times the source's numbers the target's are when the same
+    /// lengths are written in the two units (1000 for metres against
+    /// millimetres).
+    ///
+    /// ```
+    /// use framereg_core::unit::UnitMixUp;
+    /// assert_eq!(UnitMixUp::CANDIDATES[0].factor(), 1000.0);
+    /// ```
+    pub fn factor(self) -> f64 {
+        self.source.metres() / self.target.metres()
+    }
+
+    /// The mix-up that explains a `ratio` of the target's sizes over the
+    /// source's (spreads, distances), when one does (within
+    /// [`WITHIN_FACTOR`](Self::WITHIN_FACTOR)); `None` for a ratio near no
+    /// unit factor, zero or not finite.
+    pub fn explaining(ratio: f64) -> Option<Self> {
+        if !(ratio.is_finite() && ratio > 0.0) {
+            return None;
+        }
+        Self::CANDIDATES.into_iter().find(|mix_up| {
+            let off = ratio / mix_up.factor();
+            (1.0 / Self::WITHIN_FACTOR..=Self::WITHIN_FACTOR).contains(&off)
+        })
+    }
+
+    /// The guess with the two frames named: "about 1000, as between metres and
+    /// millimetres: the robot points in metres, the world points in millimetres?".
+    ///
+    /// ```
+    /// use framereg_core::unit::UnitMixUp;
+    /// let text = UnitMixUp::explaining(0.039).unwrap().describe("the tool", "the tracker");
+    /// assert_eq!(
+    ///     text,
+    ///     "about 1/25.4, as between millimetres and inches: the tool in millimetres, the \
+    ///      tracker in inches?"
+    /// );
+    /// ```
+    pub fn describe(self, source: &str, target: &str) -> String {
+        let factor = self.factor();
+        let about = if factor >= 1.0 {
+            format!("{}", round_factor(factor))
+        } else {
+            format!("1/{}", round_factor(1.0 / factor))
+        };
+        format!(
+            "about {about}, as between {} and {}: {source} in {}, {target} in {}?",
+            self.source.plural_name(),
+            self.target.plural_name(),
+            self.source.plural_name(),
+            self.target.plural_name()
+        )
+    }
+}
+
+/// A unit factor as people write it (1000, 25.4), without the binary noise of
+/// the division that made it.
+fn round_factor(factor: f64) -> f64 {
+    (factor * 1e6).round() / 1e6
+}
+
+impl fmt::Display for UnitMixUp {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.describe("the source", "the target"))
     }
 }
 
@@ -259,6 +396,41 @@ mod tests {
         assert!(LengthUnit::Inch.check_extent(60.0).is_none());
         assert!(LengthUnit::Millimetre.check_extent(0.0).is_none());
         assert!(LengthUnit::Millimetre.check_extent(f64::NAN).is_none());
+    }
+
+    #[test]
+    fn one_guess_explains_unit_factors_either_way() {
+        use LengthUnit::{Inch, Metre, Millimetre};
+        let guess = |ratio: f64| UnitMixUp::explaining(ratio).map(|m| (m.source, m.target));
+        assert_eq!(guess(1000.0), Some((Metre, Millimetre)));
+        assert_eq!(guess(1e-3), Some((Millimetre, Metre)));
+        assert_eq!(guess(25.4), Some((Inch, Millimetre)));
+        assert_eq!(guess(1.0 / 25.4), Some((Millimetre, Inch)));
+        // A wrong tool offset moves the ratio off 1000, within a factor 2.
+        assert_eq!(guess(600.0), Some((Metre, Millimetre)));
+        assert_eq!(guess(1999.0), Some((Metre, Millimetre)));
+        for unexplained in [
+            1.0,
+            2.1,
+            200.0,
+            2001.0,
+            1e6,
+            0.0,
+            -1000.0,
+            f64::NAN,
+            f64::INFINITY,
+        ] {
+            assert_eq!(guess(unexplained), None, "{unexplained}");
+        }
+        let text = UnitMixUp::explaining(1e-3).unwrap().to_string();
+        assert_eq!(
+            text,
+            "about 1/1000, as between millimetres and metres: the source in millimetres, the \
+             target in metres?"
+        );
+        for mix_up in UnitMixUp::CANDIDATES {
+            assert_eq!(UnitMixUp::explaining(mix_up.factor()), Some(mix_up));
+        }
     }
 
     #[test]
