@@ -10,9 +10,7 @@ use std::path::Path;
 use framereg::core::{Frame, Matrix3};
 use framereg::uncertainty::{PointCovariance, UncertaintyError};
 
-use super::csv_input::{
-    PairsFile, Row, Table, display_name, pairs_from_table, parse_table, read_text,
-};
+use super::csv_input::{PairsFile, Row, Table, pairs_from_table, read_table};
 use super::error::{CliError, Location};
 
 /// The six upper-triangle entries of a covariance, in the column order above.
@@ -48,9 +46,7 @@ fn column_names(prefix: &str) -> [String; 6] {
 /// covariance columns; a field that is not a finite number; a covariance that is
 /// not positive semi-definite (with its line and columns).
 pub fn read_pairs_with_covariances(path: &Path) -> Result<PairsWithCovariances, CliError> {
-    let name = display_name(path);
-    let text = read_text(path)?;
-    let table = parse_table(&name, &text, "pair")?;
+    let table = read_table(path, "pair")?;
     let source = frame_columns(&table, "src")?;
     let target = frame_columns(&table, "dst")?;
     let covariance_columns: Vec<usize> = source.iter().chain(&target).flatten().copied().collect();

@@ -9,23 +9,29 @@
 //! skipped; `\r\n` line ends are accepted. A comment `# unit: m` (anywhere)
 //! declares the file's length unit ([`DeclaredUnit`]).
 //!
-//! Files are read line by line ([`TableStream`], [`LineReader`]): a pair file
-//! of millions of lines never exists as one string, a line is at most
-//! [`MAX_LINE_BYTES`](super::line_reader::MAX_LINE_BYTES) long, and
+//! The lines, comments, units and fields come from framereg's one CSV record
+//! reader, [`framereg_acquire::csv_record`], which the pose, wrench and
+//! trajectory formats of `framereg-acquire` read through too; this file adds
+//! what a table of the command line needs (a header by name, the same field
+//! count on every line, finite numbers) and the messages that name the file.
+//!
+//! Files are read line by line ([`TableStream`]): a pair file of millions of
+//! lines never exists as one string, a line is at most
+//! [`MAX_LINE_BYTES`](framereg_acquire::csv_record::MAX_LINE_BYTES) long, and
 //! [`read_pairs`] stops at its `max_pairs` with an error saying so, so that
 //! `/dev/zero` or an endless pipe is refused rather than filling the memory.
-//!
-//! The tokenizer is written here rather than taken from the `csv` crate because
-//! the crate does not count comment lines in its record positions, and a line
-//! number that is off by the number of comments is worse than none.
+//! No line's text is kept: a pair is parsed from the reader's buffers.
 
 use std::io::{BufRead, BufReader, Read};
 use std::path::Path;
 
-use framereg::core::{LengthUnit, PointPair};
+use framereg::core::PointPair;
+pub use framereg_acquire::csv_record::DeclaredUnit;
+use framereg_acquire::csv_record::{
+    Record, RecordReader, Separator, declared_unit, find_column, first_repeated_column,
+};
 
 use super::error::{CliError, Location};
-use super::line_reader::LineReader;
 use super::progress::Progress;
 
 /// The columns of a point-pair file, in the order of a [`PointPair`]'s six
@@ -39,15 +45,6 @@ pub const NAME_COLUMN: &str = "name";
 /// The most pairs [`read_pairs`] reads unless told otherwise (`--max-pairs`):
 /// ten million, about half a gigabyte of pairs.
 pub const DEFAULT_MAX_PAIRS: usize = 10_000_000;
-
-/// A length unit a file declares in a `# unit: ...` comment, with its line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct DeclaredUnit {
-    /// The unit.
-    pub unit: LengthUnit,
-    /// The 1-based line of the comment.
-    pub line: usize,
-}
 
 /// One data line of a table.
 #[derive(Debug, Clone, PartialEq)]
@@ -172,107 +169,22 @@ pub fn read_text(path: &Path) -> Result<String, CliError> {
     })
 }
 
-/// Splits one line into trimmed, unquoted fields.
-fn split_fields(line: &str) -> Result<Vec<String>, String> {
-    let mut fields = Vec::new();
-    let mut chars = line.chars().peekable();
-    loop {
-        while chars.peek().is_some_and(|c| c.is_whitespace()) {
-            chars.next();
-        }
-        let mut field = String::new();
-        if chars.peek() == Some(&'"') {
-            chars.next();
-            loop {
-                match chars.next() {
-                    Some('"') if chars.peek() == Some(&'"') => {
-                        chars.next();
-                        field.push('"');
-                    }
-                    Some('"') => break,
-                    Some(c) => field.push(c),
-                    None => {
-                        return Err(format!(
-                            "field {} has an opening quote but no closing quote",
-                            fields.len() + 1
-                        ));
-                    }
-                }
-            }
-            while chars.peek().is_some_and(|c| c.is_whitespace()) {
-                chars.next();
-            }
-            match chars.next() {
-                None => {
-                    fields.push(field);
-                    return Ok(fields);
-                }
-                Some(',') => fields.push(field),
-                Some(c) => {
-                    return Err(format!(
-                        "field {}: unexpected {c:?} after the closing quote",
-                        fields.len() + 1
-                    ));
-                }
-            }
-        } else {
-            let mut ended = true;
-            for c in chars.by_ref() {
-                if c == ',' {
-                    ended = false;
-                    break;
-                }
-                field.push(c);
-            }
-            fields.push(field.trim().to_string());
-            if ended {
-                return Ok(fields);
-            }
-        }
-    }
-}
-
-/// Whether a line is blank or a comment.
-fn is_skipped(line: &str) -> bool {
-    let trimmed = line.trim_start();
-    trimmed.is_empty() || trimmed.starts_with('#')
-}
-
-/// The unit a comment line declares (`# unit: m`, any case and spacing), if
-/// it is one; an error for a unit framereg does not know.
-fn unit_comment(
-    file: &str,
-    line_number: usize,
-    line: &str,
-) -> Result<Option<LengthUnit>, CliError> {
-    let Some(comment) = line.trim_start().strip_prefix('#') else {
-        return Ok(None);
-    };
-    let comment = comment.trim();
-    let Some(key) = comment.get(..5) else {
-        return Ok(None);
-    };
-    if !key.eq_ignore_ascii_case("unit:") {
-        return Ok(None);
-    }
-    comment[5..]
-        .parse::<LengthUnit>()
-        .map(Some)
-        .map_err(|e| CliError::input(Location::line(file, line_number), format!("# unit: {e}")))
+/// A read error of the record reader, located in `file`.
+fn located(file: &str, error: &framereg_acquire::ParseError) -> CliError {
+    CliError::parse(file, error)
 }
 
 /// A CSV table read one data line at a time: the header is read when the
-/// stream opens, then [`TableStream::next_row`] gives each data line.
+/// stream opens, then [`TableStream::next_row`] (or, without copying the
+/// fields, [`TableStream::next_record`]) gives each data line.
 pub struct TableStream<R> {
-    lines: LineReader<R>,
+    records: RecordReader<R>,
     file: String,
     row_name: String,
     /// 1-based line number of the header.
     pub header_line: usize,
     /// The column names as written (trimmed).
     pub columns: Vec<String>,
-    /// The unit a `# unit: ...` comment declares (those read so far).
-    pub unit: Option<DeclaredUnit>,
     rows: usize,
 }
 
@@ -291,105 +203,98 @@ impl<R: BufRead> TableStream<R> {
         row_name: &str,
         expected: Option<&str>,
     ) -> Result<Self, CliError> {
-        let mut stream = Self {
-            lines: LineReader::new(file, reader),
+        let mut records = RecordReader::new(reader, Separator::Comma)
+            .with_binary_guard()
+            .with_unit_comments();
+        let header = match records.next_record() {
+            Ok(Some(header)) => {
+                let columns: Vec<String> = header.fields().map(String::from).collect();
+                check_header(file, header.line, &columns, expected)?;
+                Some((header.line, columns))
+            }
+            Ok(None) => None,
+            Err(error) => return Err(located(file, &error)),
+        };
+        let Some((header_line, columns)) = header else {
+            let message = if records.comment_lines() > 0 {
+                "the file has only comments and blank lines; expected a header line naming the \
+                 columns"
+            } else {
+                "the file is empty; expected a header line naming the columns"
+            };
+            return Err(CliError::input(Location::file(file), message));
+        };
+        Ok(Self {
+            records,
             file: file.to_string(),
             row_name: row_name.to_string(),
-            header_line: 0,
-            columns: Vec::new(),
-            unit: None,
+            header_line,
+            columns,
             rows: 0,
-        };
-        let mut saw_text = false;
-        while let Some((line_number, line)) = stream.lines.next_line()? {
-            saw_text |= !line.trim().is_empty();
-            if stream.skipped(line_number, &line)? {
-                continue;
-            }
-            let fields = split_fields(&line)
-                .map_err(|message| CliError::input(Location::line(file, line_number), message))?;
-            check_header(file, line_number, &fields, expected)?;
-            stream.header_line = line_number;
-            stream.columns = fields;
-            return Ok(stream);
-        }
-        let message = if saw_text {
-            "the file has only comments and blank lines; expected a header line naming the \
-             columns"
-        } else {
-            "the file is empty; expected a header line naming the columns"
-        };
-        Err(CliError::input(Location::file(file), message))
+        })
     }
 
-    /// Whether a line is blank or a comment; records a `# unit:` comment.
-    fn skipped(&mut self, line_number: usize, line: &str) -> Result<bool, CliError> {
-        if !is_skipped(line) {
-            return Ok(false);
-        }
-        if let Some(unit) = unit_comment(&self.file, line_number, line)? {
-            match self.unit {
-                Some(first) if first.unit != unit => {
-                    return Err(CliError::input(
-                        Location::line(&self.file, line_number),
-                        format!(
-                            "`# unit: {unit}` contradicts `# unit: {}` on line {}",
-                            first.unit, first.line
-                        ),
-                    ));
-                }
-                Some(_) => {}
-                None => {
-                    self.unit = Some(DeclaredUnit {
-                        unit,
-                        line: line_number,
-                    });
-                }
-            }
-        }
-        Ok(true)
+    /// The unit the `# unit: ...` comments read so far declare.
+    pub fn unit(&self) -> Option<DeclaredUnit> {
+        self.records.declared_unit()
     }
 
-    /// The next data line, `None` at the end of the file.
+    /// The next data line, borrowed from the reader's buffers, `None` at the
+    /// end of the file.
     ///
     /// # Errors
     /// A malformed quote, a field count that differs from the header's, an
     /// unknown or contradictory `# unit:`, or an unreadable line.
-    pub fn next_row(&mut self) -> Result<Option<Row>, CliError> {
-        while let Some((line_number, line)) = self.lines.next_line()? {
-            if self.skipped(line_number, &line)? {
-                continue;
-            }
-            let fields = split_fields(&line).map_err(|message| {
-                CliError::input(Location::line(&self.file, line_number), message)
-            })?;
-            if fields.len() != self.columns.len() {
-                let hint = if fields.len() == self.columns.len() + 1
-                    && fields.last().is_some_and(|f| f.is_empty())
-                {
-                    " (a trailing comma?)"
-                } else {
-                    ""
-                };
-                return Err(CliError::input(
-                    Location::line(&self.file, line_number),
-                    format!(
-                        "{} {} has {} fields, but the header on line {} has {} columns{hint}",
-                        self.row_name,
-                        self.rows,
-                        fields.len(),
-                        self.header_line,
-                        self.columns.len()
-                    ),
-                ));
-            }
-            self.rows += 1;
-            return Ok(Some(Row {
-                line: line_number,
-                fields,
-            }));
+    pub fn next_record(&mut self) -> Result<Option<Record<'_>>, CliError> {
+        let record = match self.records.next_record() {
+            Ok(Some(record)) => record,
+            Ok(None) => return Ok(None),
+            Err(error) => return Err(located(&self.file, &error)),
+        };
+        if record.len() != self.columns.len() {
+            let hint = if record.len() == self.columns.len() + 1
+                && record.field(record.len() - 1).is_empty()
+            {
+                " (a trailing comma?)"
+            } else {
+                ""
+            };
+            return Err(CliError::input(
+                Location::line(&self.file, record.line),
+                format!(
+                    "{} {} has {} fields, but the header on line {} has {} columns{hint}",
+                    self.row_name,
+                    self.rows,
+                    record.len(),
+                    self.header_line,
+                    self.columns.len()
+                ),
+            ));
         }
-        Ok(None)
+        self.rows += 1;
+        Ok(Some(record))
+    }
+
+    /// The next data line with its fields copied, `None` at the end of the file.
+    ///
+    /// # Errors
+    /// As [`next_record`](Self::next_record).
+    pub fn next_row(&mut self) -> Result<Option<Row>, CliError> {
+        Ok(self.next_record()?.map(|record| Row {
+            line: record.line,
+            fields: record.fields().map(String::from).collect(),
+        }))
+    }
+
+    /// The rest of the table, every data line read.
+    fn into_table(mut self) -> Result<Table, CliError> {
+        let mut rows = Vec::new();
+        while let Some(row) = self.next_row()? {
+            rows.push(row);
+        }
+        let mut table = self.header_table();
+        table.rows = rows;
+        Ok(table)
     }
 
     /// The header as an empty [`Table`] (for the column look-ups and number
@@ -400,7 +305,7 @@ impl<R: BufRead> TableStream<R> {
             header_line: self.header_line,
             columns: self.columns.clone(),
             rows: Vec::new(),
-            unit: self.unit,
+            unit: self.unit(),
         }
     }
 }
@@ -425,14 +330,16 @@ pub fn open_reader(path: &Path) -> Result<Box<dyn BufRead>, CliError> {
 /// No header line, an empty or duplicate column name, a malformed quote, or a
 /// data line whose field count differs from the header's.
 pub fn parse_table(file: &str, text: &str, row_name: &str) -> Result<Table, CliError> {
-    let mut stream = TableStream::open(file, text.as_bytes(), row_name, None)?;
-    let mut rows = Vec::new();
-    while let Some(row) = stream.next_row()? {
-        rows.push(row);
-    }
-    let mut table = stream.header_table();
-    table.rows = rows;
-    Ok(table)
+    TableStream::open(file, text.as_bytes(), row_name, None)?.into_table()
+}
+
+/// Reads a CSV file (standard input for `-`) line by line into a header and
+/// data rows; `row_name` as for [`parse_table`].
+///
+/// # Errors
+/// As [`parse_table`], and an unreadable file.
+pub fn read_table(path: &Path, row_name: &str) -> Result<Table, CliError> {
+    TableStream::open(&display_name(path), open_reader(path)?, row_name, None)?.into_table()
 }
 
 /// The unit a `# unit: ...` comment in `text` declares (for the readers of
@@ -441,30 +348,7 @@ pub fn parse_table(file: &str, text: &str, row_name: &str) -> Result<Table, CliE
 /// # Errors
 /// An unknown unit, or two comments that contradict each other.
 pub fn declared_unit_in_text(file: &str, text: &str) -> Result<Option<DeclaredUnit>, CliError> {
-    let mut found: Option<DeclaredUnit> = None;
-    for (index, line) in text.lines().enumerate() {
-        if let Some(unit) = unit_comment(file, index + 1, line)? {
-            match found {
-                Some(first) if first.unit != unit => {
-                    return Err(CliError::input(
-                        Location::line(file, index + 1),
-                        format!(
-                            "`# unit: {unit}` contradicts `# unit: {}` on line {}",
-                            first.unit, first.line
-                        ),
-                    ));
-                }
-                Some(_) => {}
-                None => {
-                    found = Some(DeclaredUnit {
-                        unit,
-                        line: index + 1,
-                    })
-                }
-            }
-        }
-    }
-    Ok(found)
+    declared_unit(text.as_bytes()).map_err(|error| located(file, &error))
 }
 
 fn check_header(
@@ -483,22 +367,22 @@ fn check_header(
             ),
         ));
     }
-    for (i, name) in fields.iter().enumerate() {
-        if name.is_empty() {
-            return Err(CliError::input(
-                Location::field(file, line, i + 1, ""),
-                "empty column name in the header",
-            ));
-        }
-        if let Some(j) = fields[..i]
-            .iter()
-            .position(|other| other.eq_ignore_ascii_case(name))
-        {
-            return Err(CliError::input(
-                Location::line(file, line),
-                format!("columns {} and {} are both named {name:?}", j + 1, i + 1),
-            ));
-        }
+    if let Some(i) = fields.iter().position(String::is_empty) {
+        return Err(CliError::input(
+            Location::field(file, line, i + 1, ""),
+            "empty column name in the header",
+        ));
+    }
+    if let Some((j, i)) = first_repeated_column(fields) {
+        return Err(CliError::input(
+            Location::line(file, line),
+            format!(
+                "columns {} and {} are both named {:?}",
+                j + 1,
+                i + 1,
+                fields[i]
+            ),
+        ));
     }
     Ok(())
 }
@@ -506,9 +390,7 @@ fn check_header(
 impl Table {
     /// The 0-based index of the column named `name` (case-insensitive).
     pub fn column_index(&self, name: &str) -> Option<usize> {
-        self.columns
-            .iter()
-            .position(|c| c.eq_ignore_ascii_case(name))
+        find_column(&self.columns, name)
     }
 
     /// Parses field `column` of `row` as a finite number; `what` names the row in
@@ -518,24 +400,38 @@ impl Table {
     /// An empty field, text that is not a number, or a non-finite number, at
     /// the field's location.
     pub fn number(&self, row: &Row, column: usize, what: &str) -> Result<f64, CliError> {
-        let text = &row.fields[column];
-        let location = Location::field(&self.file, row.line, column + 1, &self.columns[column]);
+        self.number_in(row.line, column, &row.fields[column], || what.to_string())
+    }
+
+    /// Parses `text`, field `column` of line `line`, as a finite number; `what`
+    /// names the row, and is called only for a message.
+    fn number_in(
+        &self,
+        line: usize,
+        column: usize,
+        text: &str,
+        what: impl Fn() -> String,
+    ) -> Result<f64, CliError> {
+        let location = || Location::field(&self.file, line, column + 1, &self.columns[column]);
         if text.is_empty() {
             return Err(CliError::input(
-                location,
-                format!("{what} has an empty field; expected a number"),
+                location(),
+                format!("{} has an empty field; expected a number", what()),
             ));
         }
         let value: f64 = text.parse().map_err(|_| {
             CliError::input(
-                location.clone(),
-                format!("{what} has {text:?}, which is not a number"),
+                location(),
+                format!("{} has {text:?}, which is not a number", what()),
             )
         })?;
         if !value.is_finite() {
             return Err(CliError::input(
-                location,
-                format!("{what} has the non-finite value {text:?}; every value must be finite"),
+                location(),
+                format!(
+                    "{} has the non-finite value {text:?}; every value must be finite",
+                    what()
+                ),
             ));
         }
         Ok(value)
@@ -637,24 +533,31 @@ impl PairsFile {
         }
     }
 
-    /// Appends the pair of one data line.
-    fn push(&mut self, table: &Table, columns: PairColumns, row: &Row) -> Result<(), CliError> {
-        let what = format!("pair {}", self.pairs.len());
+    /// Appends the pair of data line `line`, whose field `i` is `field(i)`.
+    fn push<'f>(
+        &mut self,
+        table: &Table,
+        columns: PairColumns,
+        line: usize,
+        field: impl Fn(usize) -> &'f str,
+    ) -> Result<(), CliError> {
+        let index = self.pairs.len();
+        let what = || format!("pair {index}");
         let mut values = [0.0; 6];
         for (value, &column) in values.iter_mut().zip(&columns.coordinates) {
-            *value = table.number(row, column, &what)?;
+            *value = table.number_in(line, column, field(column), what)?;
         }
         if let (Some(column), Some(weights)) = (columns.weight, self.weights.as_mut()) {
-            weights.push(table.number(row, column, &what)?);
+            weights.push(table.number_in(line, column, field(column), what)?);
         }
         if let (Some(column), Some(names)) = (columns.name, self.names.as_mut()) {
-            names.push(row.fields[column].clone());
+            names.push(field(column).to_string());
         }
         self.pairs.push(PointPair::from_arrays(
             [values[0], values[1], values[2]],
             [values[3], values[4], values[5]],
         ));
-        self.lines.push(row.line);
+        self.lines.push(line);
         Ok(())
     }
 }
@@ -681,25 +584,25 @@ pub fn read_pairs(path: &Path, max_pairs: usize) -> Result<PairsFile, CliError> 
     let columns = pair_columns(&table)?;
     let mut pairs = PairsFile::empty(&table, columns);
     let progress = Progress::start(format!("reading {name}:"), "pairs");
-    while let Some(row) = stream.next_row()? {
+    while let Some(record) = stream.next_record()? {
         if pairs.pairs.len().is_multiple_of(65_536) {
             progress.set_position(pairs.pairs.len() as u64);
         }
         if pairs.pairs.len() >= max_pairs {
             return Err(CliError::input(
-                Location::line(&name, row.line),
+                Location::line(&name, record.line),
                 format!(
                     "more than {max_pairs} pairs: the file goes on past the last one read; \
                      raise --max-pairs to read more"
                 ),
             ));
         }
-        pairs.push(&table, columns, &row)?;
+        pairs.push(&table, columns, record.line, |i| record.field(i))?;
     }
     if pairs.pairs.is_empty() {
         return Err(no_pairs(&table));
     }
-    pairs.unit = stream.unit;
+    pairs.unit = stream.unit();
     Ok(pairs)
 }
 
@@ -716,7 +619,7 @@ pub fn pairs_from_table(table: &Table) -> Result<PairsFile, CliError> {
     }
     let mut pairs = PairsFile::empty(table, columns);
     for row in &table.rows {
-        pairs.push(table, columns, row)?;
+        pairs.push(table, columns, row.line, |i| row.fields[i].as_str())?;
     }
     Ok(pairs)
 }
@@ -727,9 +630,7 @@ pub fn pairs_from_table(table: &Table) -> Result<PairsFile, CliError> {
 /// # Errors
 /// An unknown column name, no data lines, a field that is not a finite number.
 pub fn read_column(path: &Path, column: Option<&str>) -> Result<ColumnData, CliError> {
-    let name = display_name(path);
-    let text = read_text(path)?;
-    column_from_table(&parse_table(&name, &text, "value")?, column)
+    column_from_table(&read_table(path, "value")?, column)
 }
 
 /// One numeric column of a parsed table (the first when `column` is `None`).
@@ -773,6 +674,7 @@ pub fn column_from_table(table: &Table, column: Option<&str>) -> Result<ColumnDa
 #[cfg(test)]
 mod tests {
     use super::*;
+    use framereg::core::LengthUnit;
 
     fn table(text: &str) -> Result<Table, CliError> {
         parse_table("t.csv", text, "pair")
@@ -783,15 +685,43 @@ mod tests {
     }
 
     #[test]
-    fn splits_quoted_and_trimmed_fields() {
+    fn quoted_fields_and_bad_quotes_are_located() {
+        let t = table("\"a,b\", c\n\" 1\",2\n").unwrap();
+        assert_eq!(t.columns, ["a,b", "c"]);
+        assert_eq!(t.rows[0].fields, [" 1", "2"]);
+        let m = message(table("a,b\n1,\"2\n"));
         assert_eq!(
-            split_fields(" a , \"b,c\" ,\"d\"\"e\"").unwrap(),
-            ["a", "b,c", "d\"e"]
+            m,
+            "t.csv, line 2: field 2 has an opening quote but no closing quote"
         );
-        assert_eq!(split_fields("1,,2").unwrap(), ["1", "", "2"]);
-        assert_eq!(split_fields("1,").unwrap(), ["1", ""]);
-        assert!(split_fields("\"open").is_err());
-        assert!(split_fields("\"a\"b").is_err());
+        let m = message(table("a,b\n\"1\"x,2\n"));
+        assert_eq!(
+            m,
+            "t.csv, line 2: field 1: unexpected 'x' after the closing quote"
+        );
+    }
+
+    #[test]
+    fn the_limits_of_the_record_reader_name_the_file_and_line() {
+        let zeros = std::io::repeat(0).take(4 << 16);
+        let stream = TableStream::open("/dev/zero", std::io::BufReader::new(zeros), "pair", None);
+        let m = message(stream.map(|_| ()));
+        assert!(
+            m.starts_with("/dev/zero, line 1: the line is longer than 65536 bytes"),
+            "{m}"
+        );
+        let m = message(table("a\n1\0\n"));
+        assert!(m.starts_with("t.csv, line 2: the line holds a NUL"), "{m}");
+        let stream = TableStream::open("t", &b"a\n\xff\n"[..], "pair", None).unwrap();
+        let mut stream = stream;
+        let m = message(stream.next_row());
+        assert!(m.starts_with("t, line 2: not valid UTF-8"), "{m}");
+    }
+
+    #[test]
+    fn only_blank_lines_is_an_empty_file() {
+        assert!(message(table("\n  \n")).contains("the file is empty"));
+        assert!(message(table("\n# c\n")).contains("only comments and blank lines"));
     }
 
     #[test]

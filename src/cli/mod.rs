@@ -18,7 +18,6 @@ pub mod evaluate;
 pub mod file_output;
 pub mod json_input;
 pub mod ks;
-pub mod line_reader;
 pub mod local;
 pub mod loo;
 pub mod methods;

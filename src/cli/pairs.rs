@@ -10,6 +10,7 @@ use serde::Serialize;
 use framereg::core::{LengthUnit, Point3, PointPair, UnitMixUp, Vector3, unit_label};
 use framereg::pose::PoseConvention;
 use framereg_acquire::ParseErrorKind;
+use framereg_acquire::csv_record::{RecordReader, Separator};
 use framereg_acquire::tool_pose::{
     PairedBy, RobotPoses, ToolPairs, WorldPoints, pair_tool_points, parse_tcp_offset,
 };
@@ -304,14 +305,11 @@ fn poses_unit(
 /// convention's columns exactly (reading them by position in --convention
 /// would give wrong poses).
 fn header_hint(text: &str, convention: PoseConvention, file: &str) -> Option<String> {
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let first = text
-        .lines()
-        .map(str::trim)
-        .find(|l| !l.is_empty() && !l.starts_with('#'))?;
+    let mut records = RecordReader::new(text.as_bytes(), Separator::Comma);
+    let first = records.next_record().ok()??;
     let fields: Vec<String> = first
-        .split(',')
-        .map(|f| f.trim().to_ascii_lowercase())
+        .fields()
+        .map(str::to_ascii_lowercase)
         .filter(|f| f != "id")
         .collect();
     if fields.iter().any(|f| f.parse::<f64>().is_ok()) {

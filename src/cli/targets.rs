@@ -5,7 +5,7 @@ use std::path::Path;
 
 use framereg::core::Point3;
 
-use super::csv_input::{display_name, parse_table, read_text};
+use super::csv_input::read_table;
 use super::error::{CliError, Location};
 
 /// The points where the error is predicted.
@@ -23,9 +23,7 @@ pub struct Targets {
 /// An unreadable file, missing or unknown columns, no rows, a field that is not a
 /// finite number (with its line and column).
 pub fn read_targets(path: &Path) -> Result<Targets, CliError> {
-    let name = display_name(path);
-    let text = read_text(path)?;
-    let table = parse_table(&name, &text, "target")?;
+    let table = read_table(path, "target")?;
     let header = Location::line(&table.file, table.header_line);
     let mut axes = [0; 3];
     for (slot, axis) in axes.iter_mut().zip(["x", "y", "z"]) {

@@ -8,8 +8,10 @@
 
 use std::fmt;
 
+use framereg_core::LengthUnit;
 use framereg_core::pose::PoseError;
 use framereg_core::quote;
+use framereg_core::unit::UnknownUnit;
 use serde::{Deserialize, Serialize};
 
 /// Which of two associated streams a finding is about.
@@ -100,6 +102,50 @@ pub enum ParseErrorKind {
         /// The line it first appeared on (1-based).
         first_line: usize,
     },
+    /// The input could not be read (an I/O error) at a line.
+    Unreadable {
+        /// The 1-based line that could not be read.
+        line: usize,
+        /// The system's message.
+        message: String,
+    },
+    /// A line longer than the reader takes
+    /// ([`MAX_LINE_BYTES`](crate::csv_record::MAX_LINE_BYTES)): binary data, or
+    /// a device such as `/dev/zero` with no line end at all.
+    LineTooLong {
+        /// The limit, in bytes.
+        limit: usize,
+    },
+    /// A line holds a NUL byte (binary data).
+    NulByte,
+    /// A line is not UTF-8 text.
+    NotUtf8,
+    /// A field opens a double quote and the line ends before it closes.
+    UnclosedQuote {
+        /// The 1-based field.
+        field: usize,
+    },
+    /// Something other than a separator follows a field's closing quote.
+    TextAfterQuote {
+        /// The 1-based field.
+        field: usize,
+        /// The character found.
+        found: char,
+    },
+    /// A `# unit: ...` comment names a unit framereg does not know.
+    UnknownUnit {
+        /// The unit as written.
+        text: String,
+    },
+    /// A `# unit: ...` comment contradicts an earlier one.
+    ContradictoryUnit {
+        /// The unit this comment declares.
+        unit: LengthUnit,
+        /// The unit the earlier comment declares.
+        first: LengthUnit,
+        /// The earlier comment's 1-based line.
+        first_line: usize,
+    },
 }
 
 impl fmt::Display for ParseErrorKind {
@@ -160,6 +206,38 @@ impl fmt::Display for ParseErrorKind {
                     quote::field(id)
                 )
             }
+            ParseErrorKind::Unreadable { line, message } => {
+                write!(f, "cannot read line {line}: {message}")
+            }
+            ParseErrorKind::LineTooLong { limit } => write!(
+                f,
+                "the line is longer than {limit} bytes; this is not a text table (binary data, \
+                 or a device such as /dev/zero?)"
+            ),
+            ParseErrorKind::NulByte => {
+                f.write_str("the line holds a NUL byte; this is binary data, not a text table")
+            }
+            ParseErrorKind::NotUtf8 => f.write_str("not valid UTF-8 text"),
+            ParseErrorKind::UnclosedQuote { field } => {
+                write!(f, "field {field} has an opening quote but no closing quote")
+            }
+            ParseErrorKind::TextAfterQuote { field, found } => {
+                write!(
+                    f,
+                    "field {field}: unexpected {found:?} after the closing quote"
+                )
+            }
+            ParseErrorKind::UnknownUnit { text } => {
+                write!(f, "# unit: {}", UnknownUnit(text.clone()))
+            }
+            ParseErrorKind::ContradictoryUnit {
+                unit,
+                first,
+                first_line,
+            } => write!(
+                f,
+                "`# unit: {unit}` contradicts `# unit: {first}` on line {first_line}"
+            ),
         }
     }
 }

@@ -106,6 +106,7 @@
 pub mod associate;
 pub mod contact;
 pub mod cop;
+pub mod csv_record;
 pub mod error;
 pub mod measured;
 pub mod mounting;

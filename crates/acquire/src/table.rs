@@ -1,14 +1,16 @@
-//! The one reader behind every text format of the crate (private): numeric
+//! The numeric-record layer behind every text format of the crate (private):
 //! records with an optional header and an optional leading id column, with the
-//! line and column of every problem.
+//! line and column of every problem. The lines, comments and fields come from
+//! the one CSV record reader, [`crate::csv_record`].
 //!
 //! Rules, the same for every format:
 //!
-//! - Lines are numbered from 1 as an editor shows them. A UTF-8 byte-order mark,
-//!   `\r\n` line ends, blank lines and comment lines (first non-blank character
-//!   `#`) are skipped.
-//! - Fields are separated by commas (each field trimmed) or by runs of
-//!   whitespace, as the format says.
+//! - What [`crate::csv_record`] does: lines numbered from 1 as an editor shows
+//!   them; a UTF-8 byte-order mark, `\r\n` line ends, blank lines and comment
+//!   lines (first non-blank character `#`) skipped; a line of at most
+//!   [`MAX_LINE_BYTES`](crate::csv_record::MAX_LINE_BYTES), without NUL bytes.
+//! - Fields are separated by commas (each field trimmed, double quotes
+//!   allowed) or by runs of whitespace, as the format says.
 //! - If the format allows a header, the first content line is a header when
 //!   none of its fields is a number. A header that names every expected column
 //!   (ignoring ASCII case) selects the columns by name, in any order, and a
@@ -22,16 +24,9 @@
 //!   field is then the id). Every later line must have the same count.
 //! - Every value must parse as a finite `f64`.
 
+pub(crate) use crate::csv_record::Separator;
+use crate::csv_record::{RecordReader, find_column};
 use crate::error::{ParseError, ParseErrorKind};
-
-/// How fields are separated.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Separator {
-    /// Commas, each field trimmed of surrounding whitespace (CSV without quoting).
-    Comma,
-    /// Runs of spaces or tabs (TUM and KITTI files).
-    Whitespace,
-}
 
 /// What a format expects.
 #[derive(Debug, Clone, Copy)]
@@ -78,14 +73,10 @@ struct Layout {
 pub(crate) fn read(text: &str, spec: &Spec<'_>) -> Result<Vec<Record>, ParseError> {
     let mut layout: Option<Layout> = None;
     let mut records = Vec::new();
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    for (index, raw) in text.lines().enumerate() {
-        let line = index + 1;
-        let content = raw.trim();
-        if content.is_empty() || content.starts_with('#') {
-            continue;
-        }
-        let fields = split(content, spec.separator);
+    let mut reader = RecordReader::new(text.as_bytes(), spec.separator);
+    while let Some(record) = reader.next_record()? {
+        let line = record.line;
+        let fields: Vec<&str> = record.fields().collect();
         let layout = match &layout {
             Some(layout) => layout,
             None => {
@@ -135,13 +126,6 @@ pub(crate) fn read(text: &str, spec: &Spec<'_>) -> Result<Vec<Record>, ParseErro
     Ok(records)
 }
 
-fn split(content: &str, separator: Separator) -> Vec<&str> {
-    match separator {
-        Separator::Comma => content.split(',').map(str::trim).collect(),
-        Separator::Whitespace => content.split_whitespace().collect(),
-    }
-}
-
 /// A finite number, or why not.
 pub(crate) fn parse_number(field: &str) -> Result<f64, ParseErrorKind> {
     match field.parse::<f64>() {
@@ -156,7 +140,7 @@ pub(crate) fn parse_number(field: &str) -> Result<f64, ParseErrorKind> {
 }
 
 fn header_layout(line: usize, fields: &[&str], spec: &Spec<'_>) -> Result<Layout, ParseError> {
-    let find = |name: &str| fields.iter().position(|f| f.eq_ignore_ascii_case(name));
+    let find = |name: &str| find_column(fields, name);
     let names: Vec<String> = fields.iter().map(|f| f.to_string()).collect();
     let expected_or_id = spec
         .names
@@ -164,11 +148,11 @@ fn header_layout(line: usize, fields: &[&str], spec: &Spec<'_>) -> Result<Layout
         .copied()
         .chain(spec.allow_id.then_some("id"));
     for name in expected_or_id {
-        let mut at = fields
-            .iter()
-            .enumerate()
-            .filter(|(_, f)| f.eq_ignore_ascii_case(name));
-        if let (Some((first, _)), Some((second, _))) = (at.next(), at.next()) {
+        let first = find(name);
+        let second = first.and_then(|first| {
+            find_column(&fields[first + 1..], name).map(|later| first + 1 + later)
+        });
+        if let (Some(first), Some(second)) = (first, second) {
             let kind = ParseErrorKind::HeaderRepeatsColumn {
                 name: name.to_string(),
                 first_column: first + 1,
