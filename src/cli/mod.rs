@@ -22,6 +22,7 @@ pub mod local;
 pub mod loo;
 pub mod methods;
 pub mod output;
+pub mod pair_names;
 pub mod pairs;
 pub mod pairs_output;
 pub mod progress;

@@ -6,16 +6,17 @@ use clap::Args;
 use serde::Serialize;
 
 use framereg::core::{
-    Degeneracy, Frame, LengthUnit, Registration, RegistrationError, RegistrationFile,
-    ResidualStats, Warning, unit_label,
+    Degeneracy, LengthUnit, Registration, RegistrationError, RegistrationFile, ResidualStats,
+    Warning, unit_label,
 };
 use framereg::estimate::{Problem, registry};
 
 use super::args::{MaxPairsArgs, UnitArgs, parse_param};
 use super::covariance_of_fit::with_fit_covariance;
-use super::csv_input::{PAIR_COLUMNS, PairsFile, read_pairs};
+use super::csv_input::{PairsFile, read_pairs};
 use super::error::{CliError, Location};
 use super::output::{check_files, print, write_atomically};
+use super::pair_names::{FileNames, frame_columns};
 use super::progress::Progress;
 use super::registration_file::render;
 use super::report::{Table, fixed, rejected_pairs, residual_stats_block, transform_block};
@@ -293,66 +294,15 @@ fn diagnostics_json(
     Ok(value)
 }
 
-/// The column names of a frame's coordinates, e.g. `src_x,src_y,src_z`.
-fn frame_columns(frame: Frame) -> String {
-    let columns = match frame {
-        Frame::Source => &PAIR_COLUMNS[..3],
-        Frame::Target => &PAIR_COLUMNS[3..],
-    };
-    columns.join(",")
-}
-
-/// A warning with pair indices turned into "pair i (line l)".
+/// A warning in the terms of the input file: the core's text, with the pairs
+/// named by index, name and line, the frames by their columns and the lengths in
+/// `unit` ([`FileNames`]).
 pub(super) fn describe_warning(
     warning: &Warning,
     input: &PairsFile,
     unit: Option<LengthUnit>,
 ) -> String {
-    let label = unit_label(unit);
-    match warning {
-        Warning::RigidInconsistency(worst) => {
-            let other = match worst.second {
-                Some(j) => input.describe_pair(j),
-                None => "the centroid".to_string(),
-            };
-            let blame = match worst.likely_culprit {
-                Some(culprit) => format!(
-                    "{} is likely mis-measured (its distances to the other pairs disagree by \
-                     a median of {} {label})",
-                    input.describe_pair(culprit),
-                    fixed(worst.culprit_median_difference, 6),
-                ),
-                None => "one of them may be mis-measured".to_string(),
-            };
-            format!(
-                "distances disagree between the frames: {} to {other} is {} {label} in the \
-                 source and {} {label} in the target ({}); {blame}",
-                input.describe_pair(worst.first),
-                fixed(worst.source_distance, 6),
-                fixed(worst.target_distance, 6),
-                worst.relative_to_spread()
-            )
-        }
-        Warning::NearlyCollinear { frame, .. } => {
-            format!("{warning} (columns {})", frame_columns(*frame))
-        }
-        Warning::FarPoints {
-            frame,
-            pair,
-            count,
-            ratio,
-        } => format!(
-            "the {frame} point (columns {}) of {} lies {ratio:.3e} median distances from the \
-             middle of the set, in this frame only ({count} such far {}): the whole set looks \
-             collinear, though the other points are not; the fit went on, expecting {} to be \
-             rejected (see the inlier column)",
-            frame_columns(*frame),
-            input.describe_pair(*pair),
-            if *count == 1 { "pair" } else { "pairs" },
-            if *count == 1 { "it" } else { "them" },
-        ),
-        other => other.to_string(),
-    }
+    warning.render(&FileNames { input, unit })
 }
 
 /// A registration error in the terms of the input file.

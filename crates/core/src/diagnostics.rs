@@ -12,8 +12,6 @@
 //! specific to a method (the 3-point triangle, iterations) is its
 //! [`MethodReport`](crate::MethodReport).
 
-use std::fmt;
-
 use serde::{Deserialize, Serialize};
 
 use crate::consistency::{CulpritSearch, DistanceDisagreement, RigidConsistency};
@@ -23,7 +21,6 @@ use crate::geometry::PointSetGeometry;
 use crate::moments::PairMoments;
 use crate::problem::Problem;
 use crate::reflection::ReflectionReport;
-use crate::unit::UnitMixUp;
 
 /// Above this relative distance disagreement (over the source RMS spread) the
 /// rigid-consistency check warns.
@@ -59,6 +56,10 @@ pub enum ScaleModel {
 }
 
 /// Something suspicious about the input or the fit that does not stop it.
+///
+/// Its one text is [`Warning::render`], which names the pairs, frames and unit
+/// through the caller's [`PairNamer`](crate::warning_text::PairNamer);
+/// `Display` names pairs by index ([`crate::warning_text`]).
 #[non_exhaustive]
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case")]
@@ -169,117 +170,6 @@ impl Warning {
                 ratio,
             },
             other => other,
-        }
-    }
-}
-
-impl fmt::Display for Warning {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Warning::NearlyCollinear { frame, ratio } => write!(
-                f,
-                "{frame} points are nearly collinear (sigma2/sigma1 = {ratio:.3e}): the \
-                 rotation about their line is poorly determined"
-            ),
-            Warning::RigidInconsistency(worst) => {
-                let other = match worst.second {
-                    Some(j) => format!("pair {j}"),
-                    None => "the centroid".to_string(),
-                };
-                write!(
-                    f,
-                    "distances disagree between the frames: pair {} to {other} is {} in the \
-                     source and {} in the target ({}); ",
-                    worst.first,
-                    worst.source_distance,
-                    worst.target_distance,
-                    worst.relative_to_spread()
-                )?;
-                match worst.likely_culprit {
-                    Some(culprit) => write!(
-                        f,
-                        "pair {culprit} is likely mis-measured (its distances to the other \
-                         pairs disagree by a median of {})",
-                        worst.culprit_median_difference
-                    ),
-                    None => f.write_str("one of them may be mis-measured"),
-                }
-            }
-            Warning::SpreadMismatch { ratio } => {
-                write!(
-                    f,
-                    "the target points spread {ratio:.6} times as far as the source points"
-                )?;
-                if let Some(mix_up) = UnitMixUp::explaining(*ratio) {
-                    write!(f, " ({mix_up})")?;
-                }
-                f.write_str("; a rigid fit cannot absorb that — check the units or use umeyama")
-            }
-            Warning::Reflection(report) => write!(f, "{report}"),
-            Warning::ContradictedFit {
-                kept,
-                usable,
-                all_pairs_reflection,
-            } => {
-                let few = rests_on_a_handful(*kept, *usable);
-                if few {
-                    write!(
-                        f,
-                        "the robust fit rests on {kept} of {usable} pairs, which the others \
-                         contradict"
-                    )?;
-                } else {
-                    write!(f, "the robust fit kept {kept} of {usable} pairs")?;
-                }
-                match all_pairs_reflection {
-                    Some(report) => write!(
-                        f,
-                        "; the least-squares fit of all pairs is a reflection (sigma3/sigma2 = \
-                         {:.3e}): one frame is likely mirrored — check handedness, axis order \
-                         and axis signs",
-                        report.smallest_ratio
-                    ),
-                    None => f.write_str(
-                        ": a mirrored frame, mixed units or a wrong pairing would look like \
-                         this — check the frames before trusting the fit",
-                    ),
-                }
-            }
-            Warning::ThresholdNearSpread {
-                parameter,
-                value,
-                spread,
-            } => write!(
-                f,
-                "{parameter} = {value} is {:.1}% of the points' RMS spread ({spread}): it can \
-                 hardly reject an outlier — is it in the data's unit? (leave it out to take \
-                 the scale from the data)",
-                100.0 * value / spread
-            ),
-            Warning::FarPoints {
-                frame,
-                pair,
-                count,
-                ratio,
-            } => write!(
-                f,
-                "the {frame} point of pair {pair} lies {ratio:.3e} median distances from the \
-                 middle of the set, in this frame only ({count} such far {}): the whole set \
-                 looks collinear, though the other points are not; the fit went on, expecting \
-                 {} to be rejected (check the inlier mask)",
-                if *count == 1 { "pair" } else { "pairs" },
-                if *count == 1 { "it" } else { "them" },
-            ),
-            Warning::AmbiguousConsensus {
-                kept,
-                runner_up,
-                runner_up_first,
-            } => write!(
-                f,
-                "ambiguous consensus: {kept} pairs agree on the motion returned, but another \
-                 {runner_up} pairs (the first is pair {runner_up_first}) agree on a different \
-                 one; check which set is the true one"
-            ),
         }
     }
 }

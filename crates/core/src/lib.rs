@@ -98,6 +98,7 @@ pub mod select;
 pub mod testkit;
 pub mod triangle;
 pub mod unit;
+pub mod warning_text;
 
 pub use consistency::{CulpritSearch, DistanceDisagreement, RigidConsistency};
 pub use diagnostics::{Diagnostics, PrefitPolicy, ScaleModel, Warning};
