@@ -7,9 +7,10 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 use serde::Serialize;
 
-use framereg::core::{LengthUnit, Point3, PointPair, Vector3, unit_label};
+use framereg::core::{LengthUnit, Point3, PointPair, UnitMixUp, Vector3, unit_label};
 use framereg::pose::PoseConvention;
 use framereg_acquire::ParseErrorKind;
+use framereg_acquire::csv_record::{RecordReader, Separator};
 use framereg_acquire::tool_pose::{
     PairedBy, RobotPoses, ToolPairs, WorldPoints, pair_tool_points, parse_tcp_offset,
 };
@@ -304,14 +305,11 @@ fn poses_unit(
 /// convention's columns exactly (reading them by position in --convention
 /// would give wrong poses).
 fn header_hint(text: &str, convention: PoseConvention, file: &str) -> Option<String> {
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let first = text
-        .lines()
-        .map(str::trim)
-        .find(|l| !l.is_empty() && !l.starts_with('#'))?;
+    let mut records = RecordReader::new(text.as_bytes(), Separator::Comma);
+    let first = records.next_record().ok()??;
     let fields: Vec<String> = first
-        .split(',')
-        .map(|f| f.trim().to_ascii_lowercase())
+        .fields()
+        .map(str::to_ascii_lowercase)
         .filter(|f| f != "id")
         .collect();
     if fields.iter().any(|f| f.parse::<f64>().is_ok()) {
@@ -379,11 +377,12 @@ fn spread_warning(pairs: &[PointPair], robot: &str, world: &str) -> Option<Strin
     if (1.0 / SPREAD_RATIO_WARNING..=SPREAD_RATIO_WARNING).contains(&ratio) {
         return None;
     }
-    let units = if (500.0..=2000.0).contains(&ratio) || (0.0005..=0.002).contains(&ratio) {
-        " (about 1000: metres and millimetres?)"
-    } else {
-        ""
-    };
+    let units = UnitMixUp::explaining(ratio).map_or_else(String::new, |mix_up| {
+        format!(
+            " ({})",
+            mix_up.describe("the robot tool points", "the world points")
+        )
+    });
     Some(format!(
         "the world points ({world}) spread {}x as far as the robot tool points ({robot}): RMS \
          distance from their centroid {} vs {}{units}; a rigid registration needs both in one \
@@ -490,6 +489,10 @@ mod tests {
             .collect();
         let w = spread_warning(&pairs, "r", "w").unwrap();
         assert!(w.contains("1000.000x") && w.contains("millimetres"), "{w}");
+        assert!(
+            w.contains("the robot tool points in metres, the world points in millimetres?"),
+            "{w}"
+        );
         let same: Vec<PointPair> = pairs
             .iter()
             .map(|p| PointPair::new(p.target, p.target))

@@ -98,6 +98,7 @@ pub mod select;
 pub mod testkit;
 pub mod triangle;
 pub mod unit;
+pub mod warning_text;
 
 pub use consistency::{CulpritSearch, DistanceDisagreement, RigidConsistency};
 pub use diagnostics::{Diagnostics, PrefitPolicy, ScaleModel, Warning};
@@ -120,7 +121,7 @@ pub use registration::Registration;
 pub use registration_file::{RegistrationFile, RegistrationFileError, RigidTransform};
 pub use residual_stats::ResidualStats;
 pub use triangle::TriangleGeometry;
-pub use unit::{LengthUnit, UNDECLARED, unit_label};
+pub use unit::{LengthUnit, UNDECLARED, UnitMixUp, unit_label};
 
 /// Compile-time check that the public data types can cross threads.
 const _: () = {
