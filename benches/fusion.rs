@@ -10,6 +10,11 @@
 //!   mean);
 //! - `local/fit-10000`: fitting 8 local zones to 10 000 pairs against one global
 //!   Kabsch fit (target: under 50 ms);
+//! - `local/fit-auto-1000`: local zones with the count and bandwidth chosen by
+//!   5-fold cross-validation on 1 000 pairs, on the cheap path (the zones and
+//!   folds fitted by `Estimator::fit` and the refusals of `estimate`) against
+//!   `rich-inner-fits`, the same fit through an estimator whose `fit` is Kabsch's
+//!   full `estimate` (every inner call as before issue 12's change);
 //! - `local/query-100000`: blended and nearest-zone queries against the global
 //!   registration, in points per second (target: blended over 10⁶ points/s);
 //! - `field/fit-1000`: Gaussian-process fits on 1 000 pairs (fixed and searched
@@ -139,6 +144,37 @@ fn averaging(c: &mut Criterion) {
     }
 }
 
+/// An estimator whose cheap `fit` is the inner one's full `estimate` (with every
+/// pre-fit diagnostic): a composite method run through it pays what its inner
+/// loops paid before they moved to `fit`.
+#[derive(Debug)]
+struct RichInnerFits<'a>(&'a dyn Estimator);
+
+impl Estimator for RichInnerFits<'_> {
+    fn name(&self) -> &str {
+        self.0.name()
+    }
+
+    fn min_pairs(&self) -> usize {
+        self.0.min_pairs()
+    }
+
+    fn unit_free(&self) -> bool {
+        self.0.unit_free()
+    }
+
+    fn fit(
+        &self,
+        problem: &Problem<'_>,
+    ) -> Result<framereg_core::Fit, framereg_core::RegistrationError> {
+        let registration = self.0.estimate(problem)?;
+        Ok(framereg_core::Fit::new(
+            registration.target_from_source,
+            registration.scale,
+        ))
+    }
+}
+
 fn local(c: &mut Criterion) {
     let data = pairs(1, 10_000);
     let problem = Problem::new(&data);
@@ -152,6 +188,24 @@ fn local(c: &mut Criterion) {
     });
     group.bench_function("local-8-zones", |b| {
         b.iter(|| LocalRegistrations::fit(black_box(&problem), &kabsch, &config).expect("fits"))
+    });
+    group.finish();
+
+    // Cross-validated zones on 1 000 pairs: the cheap inner path against the rich
+    // one (the same choices and zones to the bit, as the fusion tests check).
+    let small = pairs(3, 1000);
+    let small_problem = Problem::new(&small);
+    let auto = LocalConfig::new().with_zones(ZoneCount::Auto { max: 12 });
+    let rich = RichInnerFits(&kabsch);
+    let cheap_model = LocalRegistrations::fit(&small_problem, &kabsch, &auto).expect("fits");
+    let rich_model = LocalRegistrations::fit(&small_problem, &rich, &auto).expect("fits");
+    assert_eq!(cheap_model.selection(), rich_model.selection());
+    let mut group = c.benchmark_group("local/fit-auto-1000");
+    group.bench_function("cheap-inner-fits", |b| {
+        b.iter(|| LocalRegistrations::fit(black_box(&small_problem), &kabsch, &auto).expect("fits"))
+    });
+    group.bench_function("rich-inner-fits", |b| {
+        b.iter(|| LocalRegistrations::fit(black_box(&small_problem), &rich, &auto).expect("fits"))
     });
     group.finish();
 

@@ -10,6 +10,14 @@ use framereg_core::RegistrationError;
 
 use crate::average::Average;
 
+fn position(line: usize, column: usize) -> String {
+    if line == 0 {
+        String::new()
+    } else {
+        format!("line {line}, column {column}: ")
+    }
+}
+
 /// An error of averaging, local registrations or error-field models.
 #[derive(Debug, Clone, thiserror::Error)]
 #[non_exhaustive]
@@ -37,6 +45,18 @@ pub enum FusionError {
         index: usize,
         /// The weight given.
         weight: f64,
+    },
+
+    /// A model file with a key its kind does not have (a misspelt field, a file
+    /// of another tool): refused, not ignored.
+    #[error("{}unknown key `{key}` in the model file", position(*line, *column))]
+    UnknownKey {
+        /// The key, as written.
+        key: String,
+        /// Line of the error, from 1 (0: unknown).
+        line: usize,
+        /// Column of the error, from 1 (0: unknown).
+        column: usize,
     },
 
     /// Every weight is zero.

@@ -66,6 +66,7 @@
 //! ```
 
 pub mod average;
+mod checked_fit;
 pub mod error;
 pub mod field;
 pub mod local;
@@ -75,6 +76,7 @@ pub mod points;
 pub mod projection;
 pub mod region;
 pub mod se3;
+mod strict_isometry;
 pub mod warning;
 
 pub use error::FusionError;

@@ -13,6 +13,7 @@ use crate::local::{LocalRegistrations, SeatCorrections};
 
 /// A fitted model of any kind, tagged by `"kind"` in JSON.
 #[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 #[serde(tag = "kind", rename_all = "kebab-case")]
 #[non_exhaustive]
 pub enum FusionModel {
@@ -53,12 +54,20 @@ impl FusionModel {
     /// A model from JSON written by [`to_json`](Self::to_json).
     ///
     /// # Errors
-    /// [`FusionError::InvalidParameter`] with serde_json's message (which names the
-    /// line and column), or naming a rotation that is not a unit quaternion
+    /// [`FusionError::UnknownKey`] for a key the model's kind does not have (at
+    /// any depth, naming it); [`FusionError::InvalidParameter`] with serde_json's
+    /// message (which names the line and column) for any other malformed file,
+    /// or naming a rotation that is not a unit quaternion
     /// ([`check_rotations`](Self::check_rotations)).
+    ///
+    /// ```
+    /// use framereg_fusion::{FusionError, FusionModel};
+    /// let misspelt = r#"{"kind": "average", "method": "chordal", "scael": 1.0}"#;
+    /// let error = FusionModel::from_json(misspelt).unwrap_err();
+    /// assert!(matches!(error, FusionError::UnknownKey { ref key, .. } if key == "scael"));
+    /// ```
     pub fn from_json(text: &str) -> Result<Self, FusionError> {
-        let model: Self = serde_json::from_str(text)
-            .map_err(|e| FusionError::invalid_parameter("model", e.to_string()))?;
+        let model: Self = serde_json::from_str(text).map_err(|e| model_file_error(&e))?;
         model.check_rotations()?;
         Ok(model)
     }
@@ -82,6 +91,24 @@ impl FusionModel {
             FusionModel::GaussianProcess(m) => m,
             FusionModel::ThinPlateSpline(m) => m,
         }
+    }
+}
+
+/// serde's "unknown field `key`" as [`FusionError::UnknownKey`], anything else as
+/// [`FusionError::InvalidParameter`] with serde_json's message.
+fn model_file_error(error: &serde_json::Error) -> FusionError {
+    let message = error.to_string();
+    let key = message
+        .strip_prefix("unknown field `")
+        .and_then(|rest| rest.split_once('`'))
+        .map(|(key, _)| key.to_string());
+    match key {
+        Some(key) => FusionError::UnknownKey {
+            key,
+            line: error.line(),
+            column: error.column(),
+        },
+        None => FusionError::invalid_parameter("model", message),
     }
 }
 

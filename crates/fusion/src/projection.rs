@@ -22,6 +22,7 @@ pub const RANK_DEFICIENT_RATIO: f64 = 1e-9;
 
 /// The nearest rotation to a matrix, with what the projection saw.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Projection {
     /// `polar(M)`, the nearest rotation.
     pub rotation: UnitQuaternion,

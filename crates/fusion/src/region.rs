@@ -20,6 +20,7 @@ pub const MARGIN: f64 = 0.1;
 
 /// An axis-aligned box in the source frame.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct FittedRegion {
     /// The lowest corner.
     pub min: Point3,

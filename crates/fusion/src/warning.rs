@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 /// Something a human should know about an average or a fitted model.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 #[serde(tag = "kind", rename_all = "kebab-case")]
 #[non_exhaustive]
 pub enum Warning {

@@ -5,12 +5,12 @@ use std::f64::consts::PI;
 
 use framereg_core::metrics::{orthogonality_defect, rotation_error};
 use framereg_core::{Isometry3, Mapping, Point3, Translation3, UnitQuaternion, Vector3};
-use framereg_fusion::FusionError;
 use framereg_fusion::average::{
     self, Average, Averager, BiInvariant, Chordal, Convergence, CovarianceFusion, ElementWise,
     GeodesicMedian, Karcher, Markley, Sample, Workspace, WorkspaceMean,
 };
 use framereg_fusion::se3::{Matrix6, Vector6, adjoint, se3_exp};
+use framereg_fusion::{FusionError, FusionModel};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -749,4 +749,48 @@ fn the_raw_element_wise_map_shrinks_points_as_the_paper_does() {
     assert!((shrunk.x - 1000.0 * 0.1f64.cos()).abs() < 1e-9, "{shrunk}");
     assert!((average.map_point(&p) - p).norm() < 1e-9);
     assert!((raw.inverse_map_point(&shrunk).unwrap() - p).norm() < 1e-9);
+}
+
+/// Issue 17: a sample file with a key framereg never writes is refused by name
+/// (a misspelt `scale` once passed as a rigid registration), at the top and in
+/// the transform, in both layouts; the report keys
+/// `register` and `average` write, and an average's own fields, still load.
+#[test]
+fn samples_refuse_unknown_keys_by_name() {
+    let schema = r#"{"schema": "framereg-registration", "version": 1,
+        "target_from_source": {"rotation": [[1, 0, 0], [0, 1, 0], [0, 0, 1]], "translation": [1, 2, 3]},
+        "n_pairs": 4, "rms": 0.1, "residual_stats": null, "names": null, "KEY": 2.0}"#;
+    let quaternion = r#"{"target_from_source": {"rotation": [0, 0, 0, 1], "translation": [1, 2, 3]},
+        "iterations": 3, "spread": {}, "KEY": 2.0}"#;
+    let nested = r#"{"target_from_source": {"rotation": [0, 0, 0, 1], "translation": [1, 2, 3], "KEY": 2.0}}"#;
+    for (text, key) in [
+        (schema, "scael"),
+        (quaternion, "covarience"),
+        (nested, "scale"),
+    ] {
+        let text = text.replace("KEY", key);
+        let error = serde_json::from_str::<Sample>(&text).unwrap_err();
+        assert!(
+            error
+                .to_string()
+                .contains(&format!("unknown field `{key}`")),
+            "{error}"
+        );
+        let kept = text.replace(&format!(", \"{key}\": 2.0"), "");
+        let sample: Sample = serde_json::from_str(&kept).unwrap_or_else(|e| panic!("{kept}: {e}"));
+        assert_eq!(
+            sample.target_from_source.translation.vector,
+            Vector3::new(1.0, 2.0, 3.0)
+        );
+    }
+    // An average model with a misspelt key.
+    let samples = scattered(5, 3, &Isometry3::identity(), 0.01, 1.0);
+    let mean = Chordal::new().average(&samples, None).unwrap();
+    let text = FusionModel::from(mean).to_json().unwrap();
+    let misspelt = text.replacen("\"iterations\"", "\"iteration\"", 1);
+    assert!(matches!(
+        FusionModel::from_json(&misspelt),
+        Err(FusionError::UnknownKey { ref key, .. }) if key == "iteration"
+    ));
+    assert!(FusionModel::from_json(&text).is_ok());
 }

@@ -3,7 +3,9 @@
 
 mod common;
 
-use framereg_core::{Estimator, Isometry3, Mapping, Point3, PointPair, Problem, Vector3};
+use framereg_core::{
+    Estimator, Isometry3, Mapping, Point3, PointPair, Problem, RegistrationError, Vector3,
+};
 use framereg_estimators::Kabsch;
 use framereg_fusion::field::{
     ErrorFieldModel, GaussianProcess, GpConfig, GpHyperparameters, GpModel, KernelKind, Objective,
@@ -298,5 +300,78 @@ fn a_nearly_planar_grid_does_not_tilt_the_spline_off_its_plane() {
         let q = Point3::new(225.0, 300.0, height);
         let error = (spline.value(&q) - field(&q)).norm();
         assert!(error < 1.0, "{height} mm: the spline is off by {error}");
+    }
+}
+
+/// Issue 12: the global registration of an error field is fitted on the cheap
+/// path, with the transform, the RMS and the refusals of `estimate`.
+#[test]
+fn the_global_fit_is_the_estimate_on_the_cheap_path() {
+    let pairs = common::registration_pairs(29, 120, 0.05);
+    let weights: Vec<f64> = (0..120)
+        .map(|i| if i % 9 == 0 { 0.0 } else { 1.0 })
+        .collect();
+    let kabsch = Kabsch::new();
+    for problem in [
+        Problem::new(&pairs),
+        Problem::new(&pairs).with_weights(&weights),
+    ] {
+        let rich = common::ThroughEstimate::through_estimate(&kabsch);
+        let old = ErrorFieldModel::fit(&problem, &rich, &RbfConfig::new()).unwrap();
+        let new = ErrorFieldModel::fit(&problem, &kabsch, &RbfConfig::new()).unwrap();
+        let registration = kabsch.estimate(&problem).unwrap();
+        assert_eq!(
+            new.global.target_from_source,
+            registration.target_from_source
+        );
+        assert_eq!(new.global_rms.to_bits(), registration.rms().to_bits());
+        assert_eq!(new.global, old.global);
+        assert_eq!(new.global_rms.to_bits(), old.global_rms.to_bits());
+        assert_eq!(new.method, "kabsch");
+    }
+    let line: Vec<PointPair> = (0..30)
+        .map(|i| PointPair::from_arrays([i as f64 * 10.0, 0.0, 0.0], [i as f64 * 10.0, 1.0, 0.0]))
+        .collect();
+    let error = ErrorFieldModel::fit(&Problem::new(&line), &kabsch, &GpConfig::new()).unwrap_err();
+    assert!(
+        matches!(
+            error,
+            FusionError::Registration(RegistrationError::Degenerate { .. })
+        ),
+        "{error:?}"
+    );
+}
+
+/// Issue 17: an error-field model file with a key its kind does not have is
+/// refused, naming the key, at the top, in the global registration and in the
+/// field.
+#[test]
+fn field_models_refuse_unknown_keys_by_name() {
+    let pairs = common::registration_pairs(30, 60, 0.05);
+    let problem = Problem::new(&pairs);
+    let gp = ErrorFieldModel::fit(&problem, &Kabsch::new(), &GpConfig::new()).unwrap();
+    let rbf = ErrorFieldModel::fit(&problem, &Kabsch::new(), &RbfConfig::new()).unwrap();
+    for model in [FusionModel::from(gp), FusionModel::from(rbf)] {
+        let text = model.to_json().unwrap();
+        assert!(FusionModel::from_json(&text).is_ok());
+        for (path, key) in [
+            (None, "globl_rms"),
+            (Some("global"), "sclae"),
+            (Some("field"), "noise"),
+        ] {
+            let mut value: serde_json::Value = serde_json::from_str(&text).unwrap();
+            let place = match path {
+                Some(step) => &mut value[step],
+                None => &mut value,
+            };
+            place
+                .as_object_mut()
+                .unwrap()
+                .insert(key.to_string(), serde_json::json!(0.5));
+            match FusionModel::from_json(&value.to_string()) {
+                Err(FusionError::UnknownKey { key: named, .. }) => assert_eq!(named, key),
+                other => panic!("{}: {key}: {other:?}", model.kind()),
+            }
+        }
     }
 }

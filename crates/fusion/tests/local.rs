@@ -591,3 +591,123 @@ fn a_zone_count_at_the_top_of_the_search_is_warned_about() {
         .unwrap();
     assert!(!at_top(&model), "{:?}", model.warnings());
 }
+
+/// Issue 12: the zones and their cross-validation folds are fitted on the cheap
+/// path (`fit` and the refusals of `estimate`). Through an estimator whose `fit`
+/// is its own `estimate` — every inner call the old, rich way — the scores, the
+/// chosen zone count and bandwidth, the zones and the merges are the same to the
+/// bit on a few seeded sets (one with a degenerate cluster that is merged, one
+/// weighted, one fitted by RANSAC); and the cheap path never calls `estimate`.
+#[test]
+fn the_cheap_path_chooses_as_the_rich_path_did() {
+    let truth = common::world_from_robot();
+    let mut with_line = common::registration_pairs(41, 160, 0.05);
+    with_line.extend((0..20).map(|i| {
+        let p = Point3::new(3000.0 + i as f64 * 10.0, 0.0, 0.0);
+        PointPair::new(p, truth * p)
+    }));
+    let weights: Vec<f64> = (0..180).map(|i| 0.5 + (i % 7) as f64).collect();
+    let ransac = framereg_estimators::registry::create("ransac", &[]).unwrap();
+    let mut blunders = common::registration_pairs(43, 150, 0.05);
+    for i in (0..150).step_by(17) {
+        blunders[i].target.z += 40.0;
+    }
+    let kabsch = Kabsch::new();
+    let umeyama = Umeyama::new();
+    let cases: Vec<(Vec<PointPair>, Option<Vec<f64>>, &dyn Estimator)> = vec![
+        (common::registration_pairs(31, 200, 0.05), None, &kabsch),
+        (common::registration_pairs(32, 120, 0.2), None, &umeyama),
+        (with_line.clone(), None, &kabsch),
+        (with_line, Some(weights), &kabsch),
+        (blunders, None, ransac.as_ref()),
+    ];
+    for (case, (pairs, weights, estimator)) in cases.iter().enumerate() {
+        let problem = match weights {
+            Some(w) => Problem::new(pairs).with_weights(w),
+            None => Problem::new(pairs),
+        };
+        let config = LocalConfig::new().with_zones(ZoneCount::Auto { max: 8 });
+        let rich = common::ThroughEstimate::through_estimate(*estimator);
+        let old = LocalRegistrations::fit(&problem, &rich, &config).unwrap();
+        let cheap = common::ThroughEstimate::counting(*estimator);
+        let new = LocalRegistrations::fit(&problem, *estimator, &config).unwrap();
+        let also_new = LocalRegistrations::fit(&problem, &cheap, &config).unwrap();
+        assert_eq!(new.selection(), old.selection(), "case {case}");
+        assert!(new.selection().is_some(), "case {case}");
+        assert_eq!(new.warnings(), old.warnings(), "case {case}");
+        assert_eq!(new.bandwidth().to_bits(), old.bandwidth().to_bits());
+        assert_eq!(new.zones().len(), old.zones().len(), "case {case}");
+        for (a, b) in new.zones().iter().zip(old.zones()) {
+            assert_eq!(a.target_from_source, b.target_from_source, "case {case}");
+            assert_eq!(
+                (a.center, a.scale.to_bits(), a.points),
+                (b.center, b.scale.to_bits(), b.points)
+            );
+            assert_eq!(a.rms.to_bits(), b.rms.to_bits(), "case {case}");
+            assert_eq!(a.max_residual.to_bits(), b.max_residual.to_bits());
+            let r = a.target_from_source.rotation.to_rotation_matrix();
+            assert!(orthogonality_defect(r.matrix()) < 1e-14);
+            assert!((r.matrix().determinant() - 1.0).abs() < 1e-14);
+        }
+        // The cheap path calls the method's `fit` only: its `estimate`, never.
+        assert_eq!(also_new.selection(), new.selection(), "case {case}");
+        let (fits, estimates) = (
+            cheap.fits.load(std::sync::atomic::Ordering::Relaxed),
+            cheap.estimates.load(std::sync::atomic::Ordering::Relaxed),
+        );
+        assert!(fits > 8 * 5, "case {case}: {fits} fits");
+        assert_eq!(estimates, 0, "case {case}");
+    }
+}
+
+/// Issue 17: a model file with a key its kind does not have is refused, naming
+/// the key, at the top and deep inside (a zone, its transform, a seat); the
+/// file as written still loads.
+#[test]
+fn model_files_refuse_unknown_keys_by_name() {
+    let pairs = common::registration_pairs(51, 120, 0.05);
+    let local = LocalRegistrations::fit(&Problem::new(&pairs), &Kabsch::new(), &fixed(3)).unwrap();
+    let global = Kabsch::new().estimate(&Problem::new(&pairs)).unwrap();
+    let seats: Vec<Seat> = [[900.0, 100.0, 300.0], [500.0, -400.0, 200.0]]
+        .iter()
+        .map(|&[x, y, z]| {
+            let reported = Isometry3::translation(x, y, z);
+            Seat::new(global.target_from_source * reported, reported)
+        })
+        .collect();
+    let seated = SeatCorrections::new(&global, &seats, &SeatConfig::new()).unwrap();
+    let refused = |text: &str, key: &str| match FusionModel::from_json(text) {
+        Err(FusionError::UnknownKey {
+            key: named, line, ..
+        }) => {
+            assert_eq!(named, key);
+            assert!(line > 0, "{key}: no line");
+        }
+        other => panic!("{key}: {other:?}"),
+    };
+    let edits: [(FusionModel, &[&str], &str); 6] = [
+        (local.clone().into(), &[], "bandwith"),
+        (local.clone().into(), &["zones", "0"], "rms_spred"),
+        (local.into(), &["zones", "1", "target_from_source"], "scale"),
+        (seated.clone().into(), &[], "anchors"),
+        (seated.clone().into(), &["seats", "0"], "label"),
+        (seated.into(), &["global"], "covarience"),
+    ];
+    for (model, path, key) in edits {
+        let text = model.to_json().unwrap();
+        assert!(FusionModel::from_json(&text).is_ok());
+        let mut value: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let mut place = &mut value;
+        for step in path {
+            place = match step.parse::<usize>() {
+                Ok(index) => &mut place[index],
+                Err(_) => &mut place[*step],
+            };
+        }
+        place
+            .as_object_mut()
+            .unwrap()
+            .insert(key.to_string(), serde_json::json!(1.0));
+        refused(&serde_json::to_string_pretty(&value).unwrap(), key);
+    }
+}

@@ -26,6 +26,7 @@ use crate::se3::{Vector6, rotation_part, se3_exp, se3_log, translation_part};
 
 /// The bi-invariant group mean of SE(3).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct BiInvariant {
     convergence: Convergence,
 }

@@ -37,6 +37,7 @@ use crate::warning::Warning;
 /// The chordal L2 mean: SVD projection of the mean rotation matrix, arithmetic
 /// mean of the translations.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Chordal;
 
 impl Chordal {

@@ -46,6 +46,7 @@ const SYMMETRY_TOLERANCE: f64 = 1e-9;
 
 /// Covariance-weighted (maximum-likelihood) fusion on SE(3).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct CovarianceFusion {
     convergence: Convergence,
 }

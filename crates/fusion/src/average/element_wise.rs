@@ -28,6 +28,7 @@ use crate::warning::Warning;
 
 /// The paper's element-wise 4×4 mean and its nearest rigid transform.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ElementWise;
 
 impl ElementWise {
@@ -57,6 +58,7 @@ impl ElementWise {
 
 /// The raw element-wise mean and how far it is from a rigid transform.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ElementWiseReport {
     /// `H̄ = Σ ŵₖ Hₖ`, the paper's averaged matrix.
     pub matrix: Matrix4,
@@ -78,6 +80,7 @@ impl ElementWiseReport {
 /// A general affine map `x ↦ A x + b` from a 4×4 matrix: the paper's averaged
 /// registration as it is actually used (its linear part is not a rotation).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct AffineMap {
     /// `[A, b; 0ᵀ, 1]`.
     pub matrix: Matrix4,

@@ -27,6 +27,7 @@ use crate::se3::{so3_exp, so3_log};
 
 /// The geodesic L2 mean of the rotations, with the arithmetic mean translation.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Karcher {
     convergence: Convergence,
 }

@@ -27,6 +27,7 @@ const NEARLY_EQUAL: f64 = 1.0 - 1e-9;
 
 /// Markley et al.'s quaternion eigenvector mean.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Markley;
 
 impl Markley {

@@ -47,6 +47,7 @@ const WELL_CONDITIONED: f64 = 1e-6;
 /// The geodesic L1 median of the rotations and the geometric median of the
 /// translations.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct GeodesicMedian {
     convergence: Convergence,
 }

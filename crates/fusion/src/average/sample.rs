@@ -95,6 +95,7 @@ impl From<&Registration> for Sample {
 /// translation distances (the caller's unit), the maximum and the weighted RMS
 /// over the inputs with positive weight.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Spread {
     /// Largest geodesic angle between the average's rotation and an input's.
     pub max_rotation: f64,
@@ -111,6 +112,7 @@ pub struct Spread {
 /// translation, `L` being the largest input translation (so the test does not
 /// depend on the length unit).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Convergence {
     /// Most iterations before [`FusionError::NotConverged`](crate::FusionError::NotConverged).
     pub max_iterations: usize,
@@ -176,10 +178,12 @@ impl Default for Convergence {
 /// It serialises in the layout [`Sample`] reads, so an average can be averaged
 /// again, and it is a [`Mapping`] like a single registration.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Average {
     /// The method's registry name.
     pub method: String,
     /// The averaged rigid transform (rotation orthonormal, det +1).
+    #[serde(deserialize_with = "crate::strict_isometry::deserialize")]
     pub target_from_source: Isometry3,
     /// The averaged uniform scale (exactly 1 when every input is rigid).
     pub scale: f64,

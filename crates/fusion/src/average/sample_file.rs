@@ -68,16 +68,99 @@ pub(crate) fn rows(matrix: &Matrix6) -> [[f64; 6]; 6] {
 }
 
 /// The two ways a transform is laid out: the schema's matrix, or nalgebra's
-/// quaternion (the layout before the schema).
-#[derive(Deserialize)]
-#[serde(untagged)]
+/// quaternion (the layout before the schema). Both refuse a key beside
+/// `rotation` and `translation`.
 enum TransformLayout {
     Schema(RigidTransform),
-    Quaternion(Isometry3),
+    Quaternion(crate::strict_isometry::QuaternionIsometry),
 }
 
-/// The fields a sample reads; any other field (a registration's report) is
-/// ignored.
+impl<'de> Deserialize<'de> for TransformLayout {
+    /// The layout by the rotation's shape (rows of numbers: the schema's matrix;
+    /// otherwise the quaternion), then that layout's own error, which names an
+    /// unknown key (an untagged enum would only say that neither layout fits).
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        let value = serde_json::Value::deserialize(deserializer)?;
+        let rows = value
+            .get("rotation")
+            .and_then(serde_json::Value::as_array)
+            .and_then(|rows| rows.first())
+            .is_some_and(serde_json::Value::is_array);
+        if rows {
+            RigidTransform::deserialize(value)
+                .map(TransformLayout::Schema)
+                .map_err(D::Error::custom)
+        } else {
+            crate::strict_isometry::QuaternionIsometry::deserialize(value)
+                .map(TransformLayout::Quaternion)
+                .map_err(D::Error::custom)
+        }
+    }
+}
+
+/// The keys a sample file may hold beside the ones it reads: what framereg
+/// writes beside the map in a registration file (`register`'s and `average`'s
+/// reports), in a serialised `Registration` and in an [`Average`](super::Average)
+/// (whose fields are read back as a sample). Any other key is refused by name
+/// (issue 17: a misspelt `scale` or `covariance` must not pass unnoticed).
+pub(crate) const REPORT_KEYS: [&str; 19] = [
+    // register -o / register --json
+    "n_pairs",
+    "rms",
+    "max_residual",
+    "residual_stats",
+    "residuals",
+    "names",
+    "inliers",
+    "weights",
+    "diagnostics",
+    // average -o
+    "n_inputs",
+    "inputs",
+    "iterations",
+    "spread",
+    "element_wise",
+    "extra",
+    // a serialised framereg_core::Registration
+    "report",
+    // an Average
+    "warnings",
+    // the schema's own fields a sample does not use
+    "method",
+    "unit",
+];
+
+/// Every key a sample file may hold, for the error message.
+const KNOWN_KEYS: [&str; 24] = [
+    "target_from_source",
+    "scale",
+    "n_pairs",
+    "rms",
+    "max_residual",
+    "residual_stats",
+    "residuals",
+    "names",
+    "inliers",
+    "weights",
+    "diagnostics",
+    "n_inputs",
+    "inputs",
+    "iterations",
+    "spread",
+    "element_wise",
+    "extra",
+    "report",
+    "warnings",
+    "method",
+    "unit",
+    "schema",
+    "version",
+    "covariance",
+];
+
+/// The fields a sample reads; the other known keys (a registration's report,
+/// [`REPORT_KEYS`]) are skipped, and any other key is refused by name.
 #[derive(Deserialize)]
 pub(crate) struct SampleFields {
     #[serde(default)]
@@ -89,6 +172,19 @@ pub(crate) struct SampleFields {
     scale: f64,
     #[serde(default, with = "super::covariance_serde")]
     covariance: Option<Matrix6>,
+    /// The other keys, checked against [`REPORT_KEYS`].
+    #[serde(flatten)]
+    others: std::collections::BTreeMap<String, serde::de::IgnoredAny>,
+}
+
+impl SampleFields {
+    /// The first key that is neither read nor a known report key.
+    fn unknown_key(&self) -> Option<&str> {
+        self.others
+            .keys()
+            .map(String::as_str)
+            .find(|key| !REPORT_KEYS.contains(key))
+    }
 }
 
 fn unit_scale() -> f64 {
@@ -99,6 +195,15 @@ impl TryFrom<SampleFields> for Sample {
     type Error = RegistrationFileError;
 
     fn try_from(fields: SampleFields) -> Result<Self, RegistrationFileError> {
+        if let Some(key) = fields.unknown_key() {
+            // serde's own wording for an unknown field, naming the key.
+            let error: serde_json::Error = serde::de::Error::unknown_field(key, &KNOWN_KEYS);
+            return Err(RegistrationFileError::Json {
+                line: 0,
+                column: 0,
+                message: error.to_string(),
+            });
+        }
         match fields.target_from_source {
             TransformLayout::Schema(target_from_source) => {
                 let file = RegistrationFile {
@@ -116,7 +221,7 @@ impl TryFrom<SampleFields> for Sample {
                 Sample::try_from(&file)
             }
             TransformLayout::Quaternion(target_from_source) => Ok(Sample {
-                target_from_source,
+                target_from_source: target_from_source.into(),
                 scale: fields.scale,
                 covariance: fields.covariance,
             }),

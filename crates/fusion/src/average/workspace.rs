@@ -45,6 +45,7 @@ const REGULARISATION: f64 = 1e-9;
 /// Where the robot will work, in the source frame: the centroid and the covariance
 /// (per point, the caller's length unit squared) of the points it will visit.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Workspace {
     /// The centroid `c` of the work volume (source frame).
     pub centroid: Point3,
@@ -199,6 +200,7 @@ fn workspace_rms(
 
 /// The workspace mean: `R̄ = polar(A S)`, `t̄ = b + (A − R̄) c`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct WorkspaceMean {
     workspace: Workspace,
 }

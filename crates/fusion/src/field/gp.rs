@@ -60,6 +60,7 @@ const VARIANCE_BLOCK: usize = 256;
 
 /// The three hyper-parameters of the process.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct GpHyperparameters {
     /// The length scale `ℓ` (source length unit).
     pub length_scale: f64,
@@ -104,6 +105,7 @@ impl GpHyperparameters {
 /// What the hyper-parameter search maximises.
 #[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 #[serde(rename_all = "kebab-case")]
 pub enum Objective {
     /// The log marginal likelihood (type-II maximum likelihood).
@@ -116,6 +118,7 @@ pub enum Objective {
 /// Given or chosen hyper-parameters.
 #[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 #[serde(rename_all = "kebab-case")]
 pub enum Hyperparameters {
     /// Use these.
@@ -131,6 +134,7 @@ pub enum Hyperparameters {
 
 /// Settings of [`GaussianProcess::fit`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct GpConfig {
     /// The covariance function.
     pub kernel: KernelKind,
@@ -219,6 +223,7 @@ impl Default for GpConfig {
 
 /// How the hyper-parameters were chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct HyperparameterSearch {
     /// The objective maximised.
     pub objective: Objective,
@@ -243,6 +248,7 @@ pub struct GaussianProcess {
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 struct GpData {
     kernel: KernelKind,
     hyperparameters: GpHyperparameters,

@@ -30,6 +30,7 @@ use serde::{Deserialize, Serialize};
 /// A Gaussian-process covariance function (stationary, isotropic).
 #[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 #[serde(rename_all = "kebab-case")]
 pub enum KernelKind {
     /// `σ_f² exp(−r²/2ℓ²)`: infinitely smooth fields (the default).
@@ -79,6 +80,7 @@ impl KernelKind {
 /// A polyharmonic radial basis function for the thin-plate spline.
 #[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 #[serde(rename_all = "kebab-case")]
 pub enum Polyharmonic {
     /// `φ(r) = −r`, the thin-plate (biharmonic) spline of three dimensions (the

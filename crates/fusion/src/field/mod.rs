@@ -68,6 +68,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::average::Sample;
+use crate::checked_fit::{Checks, checked_fit};
 use crate::error::FusionError;
 
 /// Most fixed-point iterations of the inverse map.
@@ -119,6 +120,7 @@ impl FieldFitter for RbfConfig {
 /// A global registration corrected by a learned residual field:
 /// `f(x) = s R x + t + ê(x)`.
 #[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ErrorFieldModel<F> {
     /// The registry name of the estimator of the global registration.
     pub method: String,
@@ -138,7 +140,8 @@ pub type GpModel = ErrorFieldModel<GaussianProcess>;
 pub type RbfModel = ErrorFieldModel<ThinPlateSpline>;
 
 impl<F: VectorField> ErrorFieldModel<F> {
-    /// Fits the global registration with `estimator`, then the residual field
+    /// Fits the global registration with `estimator` (its cheap `fit`, refused
+    /// where its `estimate` refuses), then the residual field
     /// `e(xᵢ) = yᵢ − T xᵢ` over the pairs with positive weight with `fitter`
     /// ([`GpConfig`] or [`RbfConfig`]).
     ///
@@ -170,8 +173,10 @@ impl<F: VectorField> ErrorFieldModel<F> {
     where
         C: FieldFitter<Field = F>,
     {
-        let registration = estimator.estimate(problem)?;
-        let global = Sample::from(&registration);
+        // The cheap path: the fit and estimate's refusals, not its diagnostics,
+        // whose warnings the model does not keep.
+        let fitted = checked_fit(estimator, problem, Checks::Refusals)?;
+        let global = Sample::new(fitted.target_from_source).with_scale(fitted.scale);
         let (mut inputs, mut residuals) = (
             Vec::with_capacity(problem.len()),
             Vec::with_capacity(problem.len()),
@@ -184,9 +189,9 @@ impl<F: VectorField> ErrorFieldModel<F> {
         }
         let field = fitter.fit_field(&inputs, &residuals)?;
         Ok(Self {
-            method: registration.method.clone(),
+            method: estimator.name().to_string(),
             global,
-            global_rms: registration.rms(),
+            global_rms: fitted.rms,
             field,
         })
     }

@@ -61,6 +61,7 @@ const FLAT_AXIS: f64 = 1e-2;
 /// How much the spline smooths.
 #[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 #[serde(rename_all = "kebab-case")]
 pub enum Smoothing {
     /// This λ (unit-free; 0 interpolates).
@@ -75,6 +76,7 @@ pub enum Smoothing {
 
 /// Settings of [`ThinPlateSpline::fit`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RbfConfig {
     /// The radial basis function.
     pub kernel: Polyharmonic,
@@ -132,6 +134,7 @@ impl Default for RbfConfig {
 
 /// How λ was chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SmoothingSelection {
     /// Inputs the selection used.
     pub points: usize,
@@ -141,6 +144,7 @@ pub struct SmoothingSelection {
 
 /// A fitted thin-plate (polyharmonic) spline over the source frame.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ThinPlateSpline {
     kernel: Polyharmonic,
     lambda: f64,

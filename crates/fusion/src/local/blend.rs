@@ -44,6 +44,7 @@ const INVERSE_ITERATIONS: usize = 50;
 /// How a set of local registrations answers a query.
 #[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 #[serde(rename_all = "kebab-case")]
 pub enum QueryMode {
     /// The registration of the nearest anchor (the paper's re-centring; jumps at
@@ -56,10 +57,12 @@ pub enum QueryMode {
 
 /// One local registration: where it is anchored and what it maps.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Anchor {
     /// Where it applies, in the source frame (a zone centre, a seat).
     pub center: Point3,
     /// Its rigid part.
+    #[serde(deserialize_with = "crate::strict_isometry::deserialize")]
     pub target_from_source: Isometry3,
     /// Its uniform scale (1 for rigid registrations).
     pub scale: f64,
@@ -104,6 +107,7 @@ pub struct AnchoredMaps {
 }
 
 #[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 struct AnchoredMapsData {
     anchors: Vec<Anchor>,
     bandwidth: f64,

@@ -9,12 +9,14 @@ use serde::{Deserialize, Serialize};
 use super::blend::{AnchoredMaps, QueryMode};
 use super::select::{Selection, choose, cross_validate, maps_of};
 use super::zones::{SmallZones, Zone, ZoneSettings, fit_zones};
+use crate::checked_fit::Checks;
 use crate::error::FusionError;
 use crate::warning::Warning;
 
 /// How many zones to fit.
 #[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 #[serde(rename_all = "kebab-case")]
 pub enum ZoneCount {
     /// Exactly this many k-means clusters (fewer zones if some are merged); at
@@ -57,6 +59,7 @@ impl FromStr for ZoneCount {
 /// How wide the blend is.
 #[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 #[serde(rename_all = "kebab-case")]
 pub enum Bandwidth {
     /// `h = factor ×` the median distance between neighbouring zone centres.
@@ -70,6 +73,7 @@ pub enum Bandwidth {
 
 /// Settings of [`LocalRegistrations::fit`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct LocalConfig {
     /// How many zones (default: chosen by cross-validation, up to 32).
     pub zones: ZoneCount,
@@ -208,6 +212,7 @@ pub struct LocalRegistrations {
 }
 
 #[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 struct LocalData {
     method: String,
     mode: QueryMode,
@@ -363,6 +368,7 @@ impl LocalRegistrations {
             estimator,
             zones_wanted,
             &settings,
+            Checks::Full,
         )?;
         let maps = match config.bandwidth {
             Bandwidth::Absolute(h) => {

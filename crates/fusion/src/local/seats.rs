@@ -32,13 +32,16 @@ use crate::error::FusionError;
 
 /// One verification seat: where it is, and where the robot says it is when seated.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Seat {
     /// A label for reports (e.g. `"seat 3"`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
     /// The seat's nominal pose in the target (world) frame, `Nₛ`.
+    #[serde(deserialize_with = "crate::strict_isometry::deserialize")]
     pub nominal_in_target: Isometry3,
     /// The pose the robot reports when seated, source (robot) frame, `Pₛ`.
+    #[serde(deserialize_with = "crate::strict_isometry::deserialize")]
     pub reported_in_source: Isometry3,
 }
 
@@ -70,6 +73,7 @@ impl Seat {
 /// How much of the seat's pose a seat anchor takes over.
 #[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 #[serde(rename_all = "kebab-case")]
 pub enum SeatAnchor {
     /// Re-centre the translation, keep the global rotation (the default).
@@ -82,6 +86,7 @@ pub enum SeatAnchor {
 /// The gap between a seat's nominal pose and the global registration's image of
 /// the seated pose (the paper's self-reported registration error).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SeatError {
     /// `‖T pₚ − pₙ‖`, the caller's length unit.
     pub translation: f64,
@@ -94,6 +99,7 @@ pub struct SeatError {
 
 /// Settings of [`SeatCorrections::new`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SeatConfig {
     /// Position or full-pose anchors (default: position).
     pub anchor: SeatAnchor,
@@ -150,6 +156,7 @@ impl Default for SeatConfig {
 
 /// A global registration re-centred at verification seats.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SeatCorrections {
     /// The global registration the seats correct.
     #[serde(with = "crate::average::sample_file::quaternion_layout")]

@@ -7,6 +7,8 @@
 //! the nearest zone and by the blend at each candidate bandwidth — and the mean
 //! held-out error `‖f(xᵢ) − yᵢ‖` is recorded. The count (and bandwidth) with the
 //! lowest mean error wins; a tie goes to fewer zones and the wider bandwidth.
+//! The folds' zones are fitted on the cheap path (the estimator's `fit` with the refusals of its `estimate`): the
+//! same transforms, without the diagnostics.
 //! Every fit is seeded the same way, so the choice does not depend on the number
 //! of threads that run the folds.
 //!
@@ -23,6 +25,7 @@ use serde::{Deserialize, Serialize};
 
 use super::blend::{AnchoredMaps, QueryMode, median_neighbour_distance};
 use super::zones::{Zone, ZoneSettings, fit_zones};
+use crate::checked_fit::Checks;
 use crate::error::FusionError;
 
 /// The bandwidth factors (times the zone spacing) cross-validation tries.
@@ -30,6 +33,7 @@ pub const BANDWIDTH_FACTORS: [f64; 7] = [0.15, 0.25, 0.35, 0.5, 0.7, 1.0, 1.4];
 
 /// The held-out error of one zone count.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ZoneScore {
     /// The zone count asked of k-means.
     pub zones: usize,
@@ -42,6 +46,7 @@ pub struct ZoneScore {
 
 /// What cross-validation chose, and the scores it chose from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Selection {
     /// Number of folds.
     pub folds: usize,
@@ -109,6 +114,7 @@ pub(crate) fn cross_validate(
                 estimator,
                 k,
                 settings,
+                Checks::Refusals,
             ) {
                 Ok(fit) => fit,
                 Err(FusionError::ZoneUnfit { .. }) => return Ok(None),

@@ -8,10 +8,12 @@
 //! source frame. On large sets the Lloyd iterations run on a seeded sample of
 //! 2 000 points (or 50 per cluster) and every point is then assigned to its
 //! nearest centroid. Each zone is then fitted with any `&dyn Estimator` on its own
-//! pairs (and weights). A zone with fewer than `min_points` pairs, or one the
-//! estimator refuses as degenerate (collinear points, too few pairs), is either
-//! merged — its points go to the nearest remaining zone centre and the centres
-//! are recomputed — or the whole fit is refused, as the caller chooses.
+//! pairs (and weights), on the cheap path (`crate::checked_fit`: the method's
+//! `fit` and the refusals of its `estimate`; the pre-fit diagnostics only where
+//! the zone's warnings are kept). A zone with fewer than `min_points` pairs, or
+//! one the estimator refuses as degenerate (collinear points, too few pairs), is
+//! either merged — its points go to the nearest remaining zone centre and the
+//! centres are recomputed — or the whole fit is refused, as the caller chooses.
 
 use framereg_core::{Estimator, Isometry3, Point3, PointPair, Problem, RegistrationError, Vector3};
 use linfa::DatasetBase;
@@ -23,6 +25,7 @@ use rand_xoshiro::rand_core::SeedableRng;
 use serde::{Deserialize, Serialize};
 
 use super::blend::Anchor;
+use crate::checked_fit::{Checks, checked_fit};
 use crate::error::FusionError;
 use crate::points::{rms_spread, seeded_subset};
 use crate::warning::Warning;
@@ -33,10 +36,12 @@ const KMEANS_SAMPLE: usize = 2000;
 /// One zone of a local registration: its centre, its registration and how well
 /// that fits its own points.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Zone {
     /// The centroid of the zone's registration points (source frame).
     pub center: Point3,
     /// The zone's registration, rigid part.
+    #[serde(deserialize_with = "crate::strict_isometry::deserialize")]
     pub target_from_source: Isometry3,
     /// The zone's scale (1 for rigid estimators).
     pub scale: f64,
@@ -64,6 +69,7 @@ impl Zone {
 /// What to do with a zone that is too small or too degenerate to fit.
 #[non_exhaustive]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 #[serde(rename_all = "kebab-case")]
 pub enum SmallZones {
     /// Give its points to the nearest other zone (with a warning).
@@ -88,7 +94,9 @@ pub(crate) struct ZoneFit {
     pub warnings: Vec<Warning>,
 }
 
-/// Clusters `pairs` into (at most) `k` zones by source position and fits each.
+/// Clusters `pairs` into (at most) `k` zones by source position and fits each,
+/// with the estimator's warnings for each zone under `Checks::Full` (none
+/// under `Checks::Refusals`, the cross-validation folds).
 ///
 /// `pairs` and `weights` must already be validated and free of zero weights.
 pub(crate) fn fit_zones(
@@ -98,6 +106,7 @@ pub(crate) fn fit_zones(
     estimator: &dyn Estimator,
     k: usize,
     settings: &ZoneSettings,
+    checks: Checks,
 ) -> Result<ZoneFit, FusionError> {
     let n = pairs.len();
     let k = k.clamp(1, n.max(1));
@@ -149,6 +158,7 @@ pub(crate) fn fit_zones(
                 zone,
                 centers[zone],
                 estimator,
+                checks,
             ) {
                 Ok(fit) => fitted[zone] = Some(fit),
                 Err(error) if is_mergeable(&error) => {
@@ -285,6 +295,7 @@ fn merge_or_refuse(
     Ok(())
 }
 
+#[allow(clippy::too_many_arguments)]
 fn fit_one(
     problem: &Problem<'_>,
     pairs: &[PointPair],
@@ -293,23 +304,23 @@ fn fit_one(
     zone: usize,
     center: Point3,
     estimator: &dyn Estimator,
+    checks: Checks,
 ) -> Result<Zone, RegistrationError> {
     let members: Vec<usize> = (0..pairs.len()).filter(|&i| labels[i] == zone).collect();
     let zone_pairs: Vec<PointPair> = members.iter().map(|&i| pairs[i]).collect();
     let zone_weights: Option<Vec<f64>> = weights.map(|w| members.iter().map(|&i| w[i]).collect());
     let sub = problem.with_pairs(&zone_pairs, zone_weights.as_deref());
-    let registration = estimator.estimate(&sub)?;
+    let fit = checked_fit(estimator, &sub, checks)?;
     Ok(Zone {
         center,
-        target_from_source: registration.target_from_source,
-        scale: registration.scale,
+        target_from_source: fit.target_from_source,
+        scale: fit.scale,
         points: zone_pairs.len(),
-        rms: registration.rms(),
-        max_residual: registration.max_residual(),
+        rms: fit.rms,
+        max_residual: fit.max_residual,
         rms_spread: rms_spread(zone_pairs.iter().map(|p| p.source)),
         // Told in the input's pair indices, not the zone's.
-        warnings: registration
-            .diagnostics
+        warnings: fit
             .warnings
             .into_iter()
             .map(|warning| warning.with_pairs_renumbered(|i| members[i]))

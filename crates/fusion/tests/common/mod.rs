@@ -84,3 +84,77 @@ pub fn mean_error(points: &[Point3], map: impl Fn(&Point3) -> Point3) -> f64 {
         .sum::<f64>()
         / points.len() as f64
 }
+
+/// A wrapper over an estimator that counts the calls of its two paths. Made by
+/// [`through_estimate`](Self::through_estimate), its cheap `fit` is the inner
+/// method's rich `estimate`: run through it, every inner call of a composite
+/// method takes the old, rich path (the same transform, the same refusals),
+/// which the cheap path must match. Made by [`counting`](Self::counting), it
+/// passes `fit` on to the inner `fit`.
+#[derive(Debug)]
+pub struct ThroughEstimate<'a> {
+    pub inner: &'a dyn framereg_core::Estimator,
+    pub rich: bool,
+    pub fits: std::sync::atomic::AtomicUsize,
+    pub estimates: std::sync::atomic::AtomicUsize,
+}
+
+impl<'a> ThroughEstimate<'a> {
+    pub fn through_estimate(inner: &'a dyn framereg_core::Estimator) -> Self {
+        Self {
+            inner,
+            rich: true,
+            fits: Default::default(),
+            estimates: Default::default(),
+        }
+    }
+
+    pub fn counting(inner: &'a dyn framereg_core::Estimator) -> Self {
+        Self {
+            rich: false,
+            ..Self::through_estimate(inner)
+        }
+    }
+}
+
+impl framereg_core::Estimator for ThroughEstimate<'_> {
+    fn name(&self) -> &str {
+        self.inner.name()
+    }
+    fn min_pairs(&self) -> usize {
+        self.inner.min_pairs()
+    }
+    fn estimates_scale(&self) -> bool {
+        self.inner.estimates_scale()
+    }
+    fn prefit_policy(&self) -> framereg_core::PrefitPolicy {
+        self.inner.prefit_policy()
+    }
+    fn unit_free(&self) -> bool {
+        self.inner.unit_free()
+    }
+    fn fit(
+        &self,
+        problem: &framereg_core::Problem<'_>,
+    ) -> Result<framereg_core::Fit, framereg_core::RegistrationError> {
+        self.fits.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        if !self.rich {
+            return self.inner.fit(problem);
+        }
+        let registration = self.inner.estimate(problem)?;
+        let mut fit = framereg_core::Fit::new(registration.target_from_source, registration.scale)
+            .with_report(registration.report.clone());
+        if let Some(mask) = registration.inliers {
+            fit = fit.with_inliers(mask);
+        }
+        Ok(fit)
+    }
+    fn estimate(
+        &self,
+        problem: &framereg_core::Problem<'_>,
+    ) -> Result<framereg_core::Registration, framereg_core::RegistrationError> {
+        self.estimates
+            .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        framereg_core::estimate_by_fit(self, problem)
+    }
+}
