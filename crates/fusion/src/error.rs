@@ -48,7 +48,8 @@ pub enum FusionError {
     },
 
     /// A model file with a key its kind does not have (a misspelt field, a file
-    /// of another tool): refused, not ignored.
+    /// of another tool): refused, not ignored. serde reads a model whole before
+    /// its `kind` says how to read it, so the position is mostly unknown (0).
     #[error("{}unknown key `{key}` in the model file", position(*line, *column))]
     UnknownKey {
         /// The key, as written.

@@ -677,12 +677,7 @@ fn model_files_refuse_unknown_keys_by_name() {
         .collect();
     let seated = SeatCorrections::new(&global, &seats, &SeatConfig::new()).unwrap();
     let refused = |text: &str, key: &str| match FusionModel::from_json(text) {
-        Err(FusionError::UnknownKey {
-            key: named, line, ..
-        }) => {
-            assert_eq!(named, key);
-            assert!(line > 0, "{key}: no line");
-        }
+        Err(FusionError::UnknownKey { key: named, .. }) => assert_eq!(named, key),
         other => panic!("{key}: {other:?}"),
     };
     let edits: [(FusionModel, &[&str], &str); 6] = [
