@@ -126,7 +126,7 @@ fn fit_with_checks(
         }
     };
     let moments = match &fit.moments {
-        Some(moments) if floored.is_none() => moments.clone(),
+        Some(moments) if floored.is_none() => *moments,
         _ => PairMoments::accumulate(judged.pairs(), judged.weights()),
     };
     if !fit.converged() {

@@ -316,7 +316,7 @@ fn the_global_fit_is_the_estimate_on_the_cheap_path() {
         Problem::new(&pairs),
         Problem::new(&pairs).with_weights(&weights),
     ] {
-        let rich = common::ThroughEstimate::through_estimate(&kabsch);
+        let rich = common::WrappedEstimator::through_estimate(&kabsch);
         let old = ErrorFieldModel::fit(&problem, &rich, &RbfConfig::new()).unwrap();
         let new = ErrorFieldModel::fit(&problem, &kabsch, &RbfConfig::new()).unwrap();
         let registration = kabsch.estimate(&problem).unwrap();

@@ -614,7 +614,9 @@ fn the_cheap_path_chooses_as_the_rich_path_did() {
     }
     let kabsch = Kabsch::new();
     let umeyama = Umeyama::new();
-    let cases: Vec<(Vec<PointPair>, Option<Vec<f64>>, &dyn Estimator)> = vec![
+    /// Pairs, their weights, the method.
+    type Case<'a> = (Vec<PointPair>, Option<Vec<f64>>, &'a dyn Estimator);
+    let cases: Vec<Case<'_>> = vec![
         (common::registration_pairs(31, 200, 0.05), None, &kabsch),
         (common::registration_pairs(32, 120, 0.2), None, &umeyama),
         (with_line.clone(), None, &kabsch),
@@ -627,9 +629,9 @@ fn the_cheap_path_chooses_as_the_rich_path_did() {
             None => Problem::new(pairs),
         };
         let config = LocalConfig::new().with_zones(ZoneCount::Auto { max: 8 });
-        let rich = common::ThroughEstimate::through_estimate(*estimator);
+        let rich = common::WrappedEstimator::through_estimate(*estimator);
         let old = LocalRegistrations::fit(&problem, &rich, &config).unwrap();
-        let cheap = common::ThroughEstimate::counting(*estimator);
+        let cheap = common::WrappedEstimator::counting(*estimator);
         let new = LocalRegistrations::fit(&problem, *estimator, &config).unwrap();
         let also_new = LocalRegistrations::fit(&problem, &cheap, &config).unwrap();
         assert_eq!(new.selection(), old.selection(), "case {case}");

@@ -92,14 +92,14 @@ pub fn mean_error(points: &[Point3], map: impl Fn(&Point3) -> Point3) -> f64 {
 /// which the cheap path must match. Made by [`counting`](Self::counting), it
 /// passes `fit` on to the inner `fit`.
 #[derive(Debug)]
-pub struct ThroughEstimate<'a> {
+pub struct WrappedEstimator<'a> {
     pub inner: &'a dyn framereg_core::Estimator,
     pub rich: bool,
     pub fits: std::sync::atomic::AtomicUsize,
     pub estimates: std::sync::atomic::AtomicUsize,
 }
 
-impl<'a> ThroughEstimate<'a> {
+impl<'a> WrappedEstimator<'a> {
     pub fn through_estimate(inner: &'a dyn framereg_core::Estimator) -> Self {
         Self {
             inner,
@@ -117,7 +117,7 @@ impl<'a> ThroughEstimate<'a> {
     }
 }
 
-impl framereg_core::Estimator for ThroughEstimate<'_> {
+impl framereg_core::Estimator for WrappedEstimator<'_> {
     fn name(&self) -> &str {
         self.inner.name()
     }
