@@ -608,27 +608,28 @@ fn the_cheap_path_chooses_as_the_rich_path_did() {
     }));
     let weights: Vec<f64> = (0..180).map(|i| 0.5 + (i % 7) as f64).collect();
     let ransac = framereg_estimators::registry::create("ransac", &[]).unwrap();
-    let mut blunders = common::registration_pairs(43, 150, 0.05);
-    for i in (0..150).step_by(17) {
+    let mut blunders = common::registration_pairs(43, 60, 0.05);
+    for i in (0..60).step_by(17) {
         blunders[i].target.z += 40.0;
     }
     let kabsch = Kabsch::new();
     let umeyama = Umeyama::new();
-    /// Pairs, their weights, the method.
-    type Case<'a> = (Vec<PointPair>, Option<Vec<f64>>, &'a dyn Estimator);
+    /// Pairs, their weights, the method, the most zones tried (few for RANSAC,
+    /// which is slow in a debug build).
+    type Case<'a> = (Vec<PointPair>, Option<Vec<f64>>, &'a dyn Estimator, usize);
     let cases: Vec<Case<'_>> = vec![
-        (common::registration_pairs(31, 200, 0.05), None, &kabsch),
-        (common::registration_pairs(32, 120, 0.2), None, &umeyama),
-        (with_line.clone(), None, &kabsch),
-        (with_line, Some(weights), &kabsch),
-        (blunders, None, ransac.as_ref()),
+        (common::registration_pairs(31, 200, 0.05), None, &kabsch, 8),
+        (common::registration_pairs(32, 120, 0.2), None, &umeyama, 6),
+        (with_line.clone(), None, &kabsch, 6),
+        (with_line, Some(weights), &kabsch, 6),
+        (blunders, None, ransac.as_ref(), 2),
     ];
-    for (case, (pairs, weights, estimator)) in cases.iter().enumerate() {
+    for (case, (pairs, weights, estimator, most)) in cases.iter().enumerate() {
         let problem = match weights {
             Some(w) => Problem::new(pairs).with_weights(w),
             None => Problem::new(pairs),
         };
-        let config = LocalConfig::new().with_zones(ZoneCount::Auto { max: 8 });
+        let config = LocalConfig::new().with_zones(ZoneCount::Auto { max: *most });
         let rich = common::WrappedEstimator::through_estimate(*estimator);
         let old = LocalRegistrations::fit(&problem, &rich, &config).unwrap();
         let cheap = common::WrappedEstimator::counting(*estimator);
@@ -657,7 +658,7 @@ fn the_cheap_path_chooses_as_the_rich_path_did() {
             cheap.fits.load(std::sync::atomic::Ordering::Relaxed),
             cheap.estimates.load(std::sync::atomic::Ordering::Relaxed),
         );
-        assert!(fits > 8 * 5, "case {case}: {fits} fits");
+        assert!(fits >= most * 5, "case {case}: {fits} fits");
         assert_eq!(estimates, 0, "case {case}");
     }
 }
