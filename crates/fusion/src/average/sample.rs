@@ -18,7 +18,8 @@ use crate::warning::Warning;
 /// register -o` writes): it serialises as one of the current version, and
 /// deserialises from any version framereg-core reads, with its checks (only
 /// `target_from_source` is required, `scale` defaults to 1, `covariance` is read
-/// when present, and every other field is ignored), or from the quaternion layout
+/// when present, the report fields framereg writes beside the map are skipped,
+/// and any other key is refused by name), or from the quaternion layout
 /// [`Average`] serialises to (see `sample_file.rs`). `Sample::try_from(&file)`
 /// converts a file already read.
 ///

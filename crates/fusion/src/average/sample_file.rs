@@ -13,6 +13,10 @@
 //!   an isometry, `{"rotation": [x, y, z, w], "translation": [x, y, z]}` (a unit
 //!   quaternion, scalar last), so that an average read back as a sample keeps its
 //!   bits.
+//!
+//! Either way a key that is neither read nor one framereg writes beside the map
+//! ([`REPORT_KEYS`]) is refused by name (issue 17), at the top and inside
+//! `target_from_source`.
 
 use framereg_core::{Isometry3, RegistrationFile, RegistrationFileError, RigidTransform};
 use serde::Deserialize;
