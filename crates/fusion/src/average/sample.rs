@@ -18,7 +18,8 @@ use crate::warning::Warning;
 /// register -o` writes): it serialises as one of the current version, and
 /// deserialises from any version framereg-core reads, with its checks (only
 /// `target_from_source` is required, `scale` defaults to 1, `covariance` is read
-/// when present, and every other field is ignored), or from the quaternion layout
+/// when present, the report fields framereg writes beside the map are skipped,
+/// and any other key is refused by name), or from the quaternion layout
 /// [`Average`] serialises to (see `sample_file.rs`). `Sample::try_from(&file)`
 /// converts a file already read.
 ///
@@ -95,6 +96,7 @@ impl From<&Registration> for Sample {
 /// translation distances (the caller's unit), the maximum and the weighted RMS
 /// over the inputs with positive weight.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Spread {
     /// Largest geodesic angle between the average's rotation and an input's.
     pub max_rotation: f64,
@@ -111,6 +113,7 @@ pub struct Spread {
 /// translation, `L` being the largest input translation (so the test does not
 /// depend on the length unit).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Convergence {
     /// Most iterations before [`FusionError::NotConverged`](crate::FusionError::NotConverged).
     pub max_iterations: usize,
@@ -176,10 +179,12 @@ impl Default for Convergence {
 /// It serialises in the layout [`Sample`] reads, so an average can be averaged
 /// again, and it is a [`Mapping`] like a single registration.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Average {
     /// The method's registry name.
     pub method: String,
     /// The averaged rigid transform (rotation orthonormal, det +1).
+    #[serde(deserialize_with = "crate::strict_isometry::deserialize")]
     pub target_from_source: Isometry3,
     /// The averaged uniform scale (exactly 1 when every input is rigid).
     pub scale: f64,
