@@ -12,7 +12,8 @@
 //! whether R2's Long Hand has the lowest mean error (the paper: yes) and
 //! whether it differs significantly from Short Hand (the paper: yes); and
 //! the Pearson correlation of R1's Short Hand error with distance (the paper:
-//! growing).
+//! growing). At the end: each case's mean error over the seeds, and how many
+//! seeds found each pair of cases significantly different.
 
 use framereg_bench::evaluation::{StudyConfig, run_builtin};
 
@@ -27,6 +28,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     ];
     let (mut r1_none, mut r2_long_best, mut r2_short_long, mut r1_grows, mut r2_grows) =
         (0, 0, 0, 0, 0);
+    let robots = ["R1", "R2"];
+    let mut mean_sum = [[0.0f64; 4]; 2];
+    let mut pair_count = [[[0usize; 4]; 4]; 2];
     println!(
         "seed  R1 significant pairs  R2 best case            R2 short vs long p  R1 r(distance)  R2 r(distance)"
     );
@@ -57,6 +61,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 .and_then(|r| r.correlation_with_distance.pearson)
                 .unwrap_or(f64::NAN)
         };
+        for (r, robot) in robots.iter().enumerate() {
+            for (i, a) in cases.iter().enumerate() {
+                let (case, method) = a.split_once('/').unwrap_or((a, ""));
+                mean_sum[r][i] += results
+                    .find(robot, case, method)
+                    .map_or(f64::NAN, |x| x.translation.mean);
+                for (j, b) in cases.iter().enumerate().skip(i + 1) {
+                    let significant = results.ks_between(robot, a, b).is_some_and(|k| k.significant);
+                    pair_count[r][i][j] += usize::from(significant);
+                }
+            }
+        }
         r1_none += usize::from(significant == 0);
         r2_long_best += usize::from(best == cases[1]);
         r2_short_long += usize::from(short_long < 0.05);
@@ -73,5 +89,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
          R2 short vs long significant {r2_short_long}; R1 error grows with distance (r > 0.5) {r1_grows}; \
          R2 too {r2_grows}"
     );
+    for (r, robot) in robots.iter().enumerate() {
+        let means: Vec<String> = cases
+            .iter()
+            .zip(&mean_sum[r])
+            .map(|(case, sum)| format!("{case} {:.2}", sum / seeds as f64))
+            .collect();
+        println!("{robot} mean translation error over the seeds, mm: {}", means.join(", "));
+        for (i, a) in cases.iter().enumerate() {
+            for (j, b) in cases.iter().enumerate().skip(i + 1) {
+                println!(
+                    "{robot} {a} vs {b}: significant in {} of {seeds}",
+                    pair_count[r][i][j]
+                );
+            }
+        }
+    }
     Ok(())
 }

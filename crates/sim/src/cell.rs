@@ -141,6 +141,31 @@ impl SimulatedRobot {
     ) -> Result<Guided, SimError> {
         self.guide_to(&(world_from_seat * docking.sample(rng)))
     }
+
+    /// Hand-guided docking into the seat at `world_from_seat`, the operator
+    /// coming from `from_in_world` (the previous seat, or the robot's base for
+    /// a case's first seat): [`dock`](Self::dock) with the push along that
+    /// travel ([`SeatDocking::sample_travelling`]).
+    ///
+    /// # Errors
+    /// The seat is out of reach.
+    pub fn dock_from<R: Rng + ?Sized>(
+        &self,
+        world_from_seat: &Isometry3,
+        from_in_world: &Point3,
+        docking: &SeatDocking,
+        rng: &mut R,
+    ) -> Result<Guided, SimError> {
+        let travel_in_world = world_from_seat.translation.vector - from_in_world.coords;
+        let travel_in_seat = world_from_seat.rotation.inverse() * travel_in_world;
+        self.guide_to(&(world_from_seat * docking.sample_travelling(&travel_in_seat, rng)))
+    }
+
+    /// Where the operator starts a case from: the robot's base origin, world
+    /// frame.
+    pub fn base_in_world(&self) -> Point3 {
+        Point3::from(self.world_from_robot.translation.vector)
+    }
 }
 
 /// The tool pointing straight down (roll 180°) at a world point.

@@ -45,9 +45,19 @@
 //! joints give (short levers: orientation without much position). The
 //! parameters were chosen on the mean over nine seeds, not on the committed
 //! seed. Acquisition: docking clearance 0.15 mm with a seating bias of up to
-//! 0.1 mm over 10 mm of engagement; CoP presses of 20 N with 4 N·mm and
-//! 0.05 N of noise on the averaged reading and a 0.1 mm plate tolerance;
-//! motion capture 0.5 mm and 0.5° (the paper).
+//! 0.1 mm over 10 mm of engagement; the operator's push along the travel into
+//! each hand-guided seat reports the tip 0.8 mm beyond it (the collar's
+//! 0.15 mm clearance taken up on the far side, plus 0.65 mm of probe bending:
+//! a 100 mm steel probe of 5 mm diameter is a cantilever of compliance
+//! `l³/(3EI)` = 0.052 mm/N, pushed with about 12.5 N); the seats of a case
+//! are visited in order p1, p2, p3, starting from over the robot's base, the
+//! same way in both hand-guided cases, so the push is shared by them (and the
+//! verification seats, inserted under force control along their axis, get
+//! none); CoP presses of 20 N with 4 N·mm and 0.05 N of noise on the averaged
+//! reading, a 0.1 mm plate tolerance, and the plate placed within 0.5 mm per
+//! axis and 0.2° about its normal of where the drawing puts it (an error of
+//! its own, independent of the seats'); motion capture 0.5 mm and 0.5° (the
+//! paper).
 //!
 //! ## Randomness
 //! One [`ChaCha8Rng`] stream per purpose, all from the one seed, so a change
@@ -168,6 +178,7 @@ pub fn docking() -> SeatDocking {
         radial_clearance_mm: 0.15,
         seating_bias_mm: 0.1,
         engagement_mm: 10.0,
+        push_bias_mm: 0.8,
     }
 }
 
@@ -184,6 +195,8 @@ pub fn plate() -> CopPlate {
         press_force_n: 20.0,
         force_std_n: 0.05,
         moment_std_nmm: 4.0,
+        placement_std_mm: 0.5,
+        placement_std_deg: 0.2,
     }
 }
 
@@ -387,12 +400,15 @@ impl PaperCell {
             });
             for SeatCase { case, seats } in &self.layout.seat_cases {
                 let mut pairs = Vec::new();
+                let mut from = robot.base_in_world();
                 for (i, seat) in seats.iter().enumerate() {
-                    let docked = robot.dock(
+                    let docked = robot.dock_from(
                         &robot.natural_tool_down_at(seat),
+                        &from,
                         &self.docking,
                         &mut acquire,
                     )?;
+                    from = *seat;
                     pairs.push(LabelledPair {
                         label: format!("seat_{}", i + 1),
                         source: Point3::from(docked.reported_in_robot.translation.vector),
@@ -428,6 +444,8 @@ impl PaperCell {
                     [seat[3], seat[4], seat[5]],
                 )
                 .as_isometry();
+                // Inserted under force control along the seat's axis (the
+                // paper), not hand-guided: no push across it.
                 let docked = robot.dock(&nominal, &self.docking, &mut acquire)?;
                 verification.push(VerificationRecord {
                     robot: robot.id.clone(),

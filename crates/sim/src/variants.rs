@@ -57,9 +57,15 @@ fn add_seat_grid(cell: &PaperCell, scenario: &mut Scenario) -> Result<(), SimErr
     for (k, robot) in cell.robots.iter().enumerate() {
         let mut draws = rng(cell.seed, GRID_STREAM + k as u64);
         let mut pairs = Vec::with_capacity(seats.len());
+        let mut from = robot.base_in_world();
         for (i, seat) in seats.iter().enumerate() {
-            let docked =
-                robot.dock(&robot.natural_tool_down_at(seat), &cell.docking, &mut draws)?;
+            let docked = robot.dock_from(
+                &robot.natural_tool_down_at(seat),
+                &from,
+                &cell.docking,
+                &mut draws,
+            )?;
+            from = *seat;
             pairs.push(LabelledPair {
                 label: format!("grid_{}", i + 1),
                 source: Point3::from(docked.reported_in_robot.translation.vector),

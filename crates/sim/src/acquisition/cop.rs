@@ -17,6 +17,14 @@
 //!   `δ` low (the solver's plane) but leaves x and y alone; a tilted press
 //!   also shifts it along the plate by `δ · F_t / F_n`.
 //!
+//! - **Plate placement** ([`CopPlate::placement_std_mm`],
+//!   [`CopPlate::placement_std_deg`]): the plate is bolted where the cell's
+//!   drawing puts it, within its mounting tolerance; the as-built sensor frame
+//!   is off its nominal pose by a normal shift per horizontal axis and a
+//!   normal turn about its normal, drawn once per plate, while the points are
+//!   reported through the nominal pose. Every press shares it, so it moves the
+//!   CoP registration rigidly, independently of the seats' errors.
+//!
 //! Frames: the sensor frame has z along the plate's normal, its surface at
 //! `z = thickness`; the plate sits in the world at `world_from_sensor`.
 
@@ -47,6 +55,13 @@ pub struct CopPlate {
     pub force_std_n: f64,
     /// Moment noise per component, N·mm.
     pub moment_std_nmm: f64,
+    /// Standard deviation of the plate's placement per horizontal axis, mm
+    /// (0 in files written before it existed).
+    #[serde(default)]
+    pub placement_std_mm: f64,
+    /// Standard deviation of the plate's turn about its normal, degrees.
+    #[serde(default)]
+    pub placement_std_deg: f64,
 }
 
 /// One plate as built: its true thickness.
@@ -56,6 +71,9 @@ pub struct BuiltPlate {
     pub plate: CopPlate,
     /// The true thickness, mm.
     pub true_thickness_mm: f64,
+    /// Where the sensor really is in the world (the nominal
+    /// [`CopPlate::world_from_sensor`] moved by the placement error).
+    pub true_world_from_sensor: Isometry3,
 }
 
 /// One press: where the tool really touched and where the solver puts it.
@@ -68,7 +86,9 @@ pub struct CopPress {
 }
 
 impl CopPlate {
-    /// A plate model, checked (thickness and force `> 0`, the rest `>= 0`).
+    /// A plate model placed exactly, checked (thickness and force `> 0`, the
+    /// rest `>= 0`); add a placement tolerance with
+    /// [`with_placement`](Self::with_placement).
     ///
     /// ```
     /// use framereg_core::Isometry3;
@@ -92,14 +112,53 @@ impl CopPlate {
             press_force_n: require_positive("press_force_n", press_force_n)?,
             force_std_n: require_non_negative("force_std_n", force_std_n)?,
             moment_std_nmm: require_non_negative("moment_std_nmm", moment_std_nmm)?,
+            placement_std_mm: 0.0,
+            placement_std_deg: 0.0,
         })
     }
 
-    /// Draws the plate's true thickness.
+    /// The same plate with a placement tolerance (both `>= 0`): `std_mm` per
+    /// horizontal axis, `std_deg` about the plate's normal.
+    ///
+    /// ```
+    /// use framereg_core::Isometry3;
+    /// use framereg_sim::acquisition::cop::CopPlate;
+    /// let plate = CopPlate::new(Isometry3::identity(), 12.0, 0.05, 20.0, 0.05, 4.0)?
+    ///     .with_placement(0.5, 0.1)?;
+    /// assert_eq!(plate.placement_std_deg, 0.1);
+    /// # Ok::<(), framereg_sim::SimError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// A negative or non-finite tolerance.
+    pub fn with_placement(self, std_mm: f64, std_deg: f64) -> Result<Self, SimError> {
+        Ok(Self {
+            placement_std_mm: require_non_negative("placement_std_mm", std_mm)?,
+            placement_std_deg: require_non_negative("placement_std_deg", std_deg)?,
+            ..self
+        })
+    }
+
+    /// Draws the plate's true thickness, then its placement.
     pub fn build<R: Rng + ?Sized>(&self, rng: &mut R) -> BuiltPlate {
+        let true_thickness_mm = self.thickness_mm + normal(rng, self.thickness_std_mm);
+        let mut true_world_from_sensor = self.world_from_sensor;
+        if self.placement_std_mm > 0.0 || self.placement_std_deg > 0.0 {
+            let shift = Vector3::new(
+                normal(rng, self.placement_std_mm),
+                normal(rng, self.placement_std_mm),
+                0.0,
+            );
+            let turn = normal(rng, self.placement_std_deg).to_radians();
+            // The error in the sensor's own frame: shifted in its plane and
+            // turned about its normal.
+            true_world_from_sensor = self.world_from_sensor
+                * Isometry3::new(shift, Vector3::z() * turn);
+        }
         BuiltPlate {
             plate: *self,
-            true_thickness_mm: self.thickness_mm + normal(rng, self.thickness_std_mm),
+            true_thickness_mm,
+            true_world_from_sensor,
         }
     }
 }
@@ -108,7 +167,7 @@ impl BuiltPlate {
     /// The true contact point in the world for a press at `(x, y)` on the
     /// plate (sensor frame, mm).
     pub fn contact_in_world(&self, x: f64, y: f64) -> Point3 {
-        self.plate.world_from_sensor * Point3::new(x, y, self.true_thickness_mm)
+        self.true_world_from_sensor * Point3::new(x, y, self.true_thickness_mm)
     }
 
     /// One press at `(x, y)` (sensor frame, mm): the wrench of the true
@@ -135,7 +194,8 @@ impl BuiltPlate {
         let solver = CopSolver::new(ContactPlane::horizontal(plate.thickness_mm)?);
         let cop = solver.solve(&noisy)?;
         Ok(CopPress {
-            true_point_in_world: plate.world_from_sensor * contact,
+            true_point_in_world: self.true_world_from_sensor * contact,
+            // Reported through the plate's nominal placement.
             measured_point_in_world: plate.world_from_sensor * cop.point,
         })
     }

@@ -14,6 +14,17 @@
 //!   a light push), by a distance uniform in `[0, b]` along the tool axis, so
 //!   the mean axial error is `b/2` and never of the other sign.
 //!
+//! - **Push along the travel** ([`SeatDocking::push_bias_mm`]): the operator
+//!   guides the tool from where it was (the previous seat of the case, or the
+//!   robot's base for a case's first seat) and pushes it into the seat along
+//!   that travel; the collar stops the tip, the probe and wrist between the
+//!   tip and the encoders give under the push, and the controller reports the
+//!   tip where a rigid tool would be: beyond the seat by `p` along the
+//!   horizontal travel ([`SeatDocking::sample_travelling`]). The same
+//!   operator visits the seats of every hand-guided case in the same order,
+//!   so the bias is shared by the cases, not drawn per docking; a case whose
+//!   seats are closer together turns its registration more by it.
+//!
 //! The seat's pose is the tool's pose when perfectly seated (tool z pointing
 //! into the seat). [`SeatDocking::sample`] returns `seat_from_tool`; the docked
 //! tool is at `world_from_seat * seat_from_tool`.
@@ -37,10 +48,17 @@ pub struct SeatDocking {
     pub seating_bias_mm: f64,
     /// Length of the tool engaged in the collar, mm (sets the tilt).
     pub engagement_mm: f64,
+    /// How far beyond the seat the controller reports the tip, along the
+    /// operator's horizontal travel into it, mm (0 in files written before
+    /// it existed).
+    #[serde(default)]
+    pub push_bias_mm: f64,
 }
 
 impl SeatDocking {
-    /// A docking model, checked (clearance and bias `>= 0`, engagement `> 0`).
+    /// A docking model without a push bias, checked (clearance and bias
+    /// `>= 0`, engagement `> 0`); add one with
+    /// [`with_push_bias`](Self::with_push_bias).
     ///
     /// ```
     /// use framereg_sim::acquisition::docking::SeatDocking;
@@ -58,6 +76,26 @@ impl SeatDocking {
             radial_clearance_mm: require_non_negative("radial_clearance_mm", radial_clearance_mm)?,
             seating_bias_mm: require_non_negative("seating_bias_mm", seating_bias_mm)?,
             engagement_mm: require_positive("engagement_mm", engagement_mm)?,
+            push_bias_mm: 0.0,
+        })
+    }
+
+    /// The same model with the push bias `push_bias_mm` (`>= 0`).
+    ///
+    /// ```
+    /// use framereg_sim::acquisition::docking::SeatDocking;
+    /// let docking = SeatDocking::new(0.15, 0.1, 10.0)?.with_push_bias(0.4)?;
+    /// assert_eq!(docking.push_bias_mm, 0.4);
+    /// assert!(SeatDocking::new(0.15, 0.1, 10.0)?.with_push_bias(-0.1).is_err());
+    /// # Ok::<(), framereg_sim::SimError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// A negative or non-finite bias.
+    pub fn with_push_bias(self, push_bias_mm: f64) -> Result<Self, SimError> {
+        Ok(Self {
+            push_bias_mm: require_non_negative("push_bias_mm", push_bias_mm)?,
+            ..self
         })
     }
 
@@ -78,5 +116,23 @@ impl SeatDocking {
             Translation3::new(x, y, -short),
             UnitQuaternion::from_scaled_axis(axis * tilt),
         )
+    }
+
+    /// One docking after travelling `travel_in_seat` (seat frame) into the
+    /// seat: [`sample`](Self::sample) (the same draws) with the reported tip
+    /// moved [`push_bias_mm`](Self::push_bias_mm) along the travel's part in
+    /// the seat's plane. A travel along the seat's axis alone adds nothing.
+    pub fn sample_travelling<R: Rng + ?Sized>(
+        &self,
+        travel_in_seat: &Vector3,
+        rng: &mut R,
+    ) -> Isometry3 {
+        let mut seat_from_tool = self.sample(rng);
+        let in_plane = Vector3::new(travel_in_seat.x, travel_in_seat.y, 0.0);
+        let length = in_plane.norm();
+        if length > 1e-9 {
+            seat_from_tool.translation.vector += in_plane * (self.push_bias_mm / length);
+        }
+        seat_from_tool
     }
 }
