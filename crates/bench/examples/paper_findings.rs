@@ -68,7 +68,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     .find(robot, case, method)
                     .map_or(f64::NAN, |x| x.translation.mean);
                 for (j, b) in cases.iter().enumerate().skip(i + 1) {
-                    let significant = results.ks_between(robot, a, b).is_some_and(|k| k.significant);
+                    let significant = results
+                        .ks_between(robot, a, b)
+                        .is_some_and(|k| k.significant);
                     pair_count[r][i][j] += usize::from(significant);
                 }
             }
@@ -95,7 +97,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .zip(&mean_sum[r])
             .map(|(case, sum)| format!("{case} {:.2}", sum / seeds as f64))
             .collect();
-        println!("{robot} mean translation error over the seeds, mm: {}", means.join(", "));
+        println!(
+            "{robot} mean translation error over the seeds, mm: {}",
+            means.join(", ")
+        );
         for (i, a) in cases.iter().enumerate() {
             for (j, b) in cases.iter().enumerate().skip(i + 1) {
                 println!(

@@ -128,6 +128,32 @@ fn the_twin_reproduces_the_papers_trends() {
     }
 }
 
+/// The paper's KS findings at the committed seed (its Table I and "Findings"):
+/// on R2 the 150 mm triangle registers significantly worse than the 300 mm
+/// one, and Long Hand is the best of the four cases and differs from CoP; on
+/// R1, whose own error dwarfs the registrations', Short and Long Hand do not
+/// differ. This fails if the twin's calibration (the operator's push shared
+/// by the hand-guided cases, the plate's placement) regresses.
+#[test]
+fn the_twin_reproduces_the_papers_significant_differences_at_the_committed_seed() {
+    let results = paper();
+    let short = "short-hand/three-point";
+    let long = "long-hand/three-point";
+    let short_long = results.ks_between("R2", short, long).unwrap();
+    assert!(short_long.significant, "{short_long:?}");
+    let long_cop = results.ks_between("R2", long, "cop/three-point").unwrap();
+    assert!(long_cop.significant, "{long_cop:?}");
+    let r2: Vec<_> = results.results.iter().filter(|r| r.robot == "R2").collect();
+    assert_eq!(r2.len(), 4);
+    let best = r2
+        .iter()
+        .min_by(|a, b| a.translation.mean.total_cmp(&b.translation.mean))
+        .unwrap();
+    assert_eq!(best.key(), long);
+    let r1_short_long = results.ks_between("R1", short, long).unwrap();
+    assert!(!r1_short_long.significant, "{r1_short_long:?}");
+}
+
 #[test]
 fn seat_recentring_beats_the_global_registration_significantly() {
     let results = run_builtin("paper", SEED, &StudyConfig::demo()).unwrap();

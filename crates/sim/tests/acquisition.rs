@@ -54,6 +54,88 @@ fn docking_is_uniform_in_the_clearance_disc_with_a_one_sided_bias() {
 }
 
 #[test]
+fn the_push_reports_the_tip_beyond_the_seat_along_the_horizontal_travel() {
+    let docking = SeatDocking::new(0.2, 0.1, 10.0)
+        .unwrap()
+        .with_push_bias(0.8)
+        .unwrap();
+    // The same draws as `sample`, plus 0.8 mm along the travel's in-plane part.
+    let travel = Vector3::new(30.0, -40.0, 25.0);
+    for seed in 0..50 {
+        let plain = docking.sample(&mut ChaCha8Rng::seed_from_u64(seed));
+        let pushed = docking.sample_travelling(&travel, &mut ChaCha8Rng::seed_from_u64(seed));
+        let shift = pushed.translation.vector - plain.translation.vector;
+        assert!(
+            (shift - Vector3::new(0.48, -0.64, 0.0)).norm() < 1e-12,
+            "{shift}"
+        );
+        assert_eq!(pushed.rotation, plain.rotation);
+    }
+    // Straight down the seat's axis: no push across it.
+    let along_axis = docking.sample_travelling(
+        &Vector3::new(0.0, 0.0, -5.0),
+        &mut ChaCha8Rng::seed_from_u64(3),
+    );
+    assert_eq!(
+        along_axis,
+        docking.sample(&mut ChaCha8Rng::seed_from_u64(3))
+    );
+    // Without a push bias the travel changes nothing.
+    let still = SeatDocking::new(0.2, 0.1, 10.0).unwrap();
+    assert_eq!(
+        still.sample_travelling(&travel, &mut ChaCha8Rng::seed_from_u64(4)),
+        still.sample(&mut ChaCha8Rng::seed_from_u64(4))
+    );
+}
+
+#[test]
+fn the_plates_placement_error_moves_every_press_rigidly_with_the_stated_spread() {
+    let sensor = Isometry3::new(Vector3::new(250.0, -250.0, 0.0), Vector3::z() * 0.3);
+    let plate = CopPlate::new(sensor, 12.0, 0.0, 20.0, 0.0, 0.0)
+        .unwrap()
+        .with_placement(0.5, 0.2)
+        .unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(21);
+    let (mut shifts, mut turns) = (Vec::new(), Vec::new());
+    for _ in 0..N {
+        let built = plate.build(&mut rng);
+        // In the sensor's nominal frame: shifted in its plane, turned about
+        // its normal, never lifted or tilted.
+        let error = sensor.inverse() * built.true_world_from_sensor;
+        assert!(error.translation.z.abs() < 1e-9);
+        let axis_tilt = (error.rotation * Vector3::z() - Vector3::z()).norm();
+        assert!(axis_tilt < 1e-12, "{axis_tilt}");
+        shifts.push(error.translation.x);
+        shifts.push(error.translation.y);
+        turns.push(error.rotation.euler_angles().2.to_degrees());
+    }
+    assert!((std(&shifts) - 0.5).abs() < 0.01 && mean(&shifts).abs() < 0.01);
+    assert!((std(&turns) - 0.2).abs() < 0.004 && mean(&turns).abs() < 0.004);
+    // Noise-free presses: the solver finds the true contact in the true
+    // sensor frame, and reports it through the nominal one.
+    let built = plate.build(&mut rng);
+    for (x, y) in [(-100.0, -100.0), (100.0, -100.0), (-100.0, 100.0)] {
+        let press = built.press(x, y, &mut rng).unwrap();
+        assert!((press.true_point_in_world - built.contact_in_world(x, y)).norm() < 1e-9);
+        let reported = sensor * Point3::new(x, y, 12.0);
+        assert!((press.measured_point_in_world - reported).norm() < 1e-9);
+    }
+    // Without a tolerance the plate is where the drawing puts it, and the
+    // thickness draw is the first one either way.
+    let exact = CopPlate::new(sensor, 12.0, 0.1, 20.0, 0.0, 0.0).unwrap();
+    let built = exact.build(&mut ChaCha8Rng::seed_from_u64(5));
+    assert_eq!(built.true_world_from_sensor, sensor);
+    let toleranced = exact.with_placement(0.5, 0.2).unwrap();
+    assert_eq!(
+        toleranced
+            .build(&mut ChaCha8Rng::seed_from_u64(5))
+            .true_thickness_mm,
+        built.true_thickness_mm
+    );
+    assert!(exact.with_placement(-0.5, 0.2).is_err());
+}
+
+#[test]
 fn pendant_rounding_is_uniform_within_half_a_step() {
     let pendant = PendantTranscription::POLYSCOPE;
     let mut rng = ChaCha8Rng::seed_from_u64(12);

@@ -167,3 +167,49 @@ fn every_reported_pose_is_a_rotation() {
         }
     }
 }
+
+/// The operator's push (issue 14's calibration): each case's first seat is
+/// pushed along the travel from over the robot's base, each later seat along
+/// the travel from the one before, the same way in Short and Long Hand; the
+/// verification seats (inserted under force control) and the presses get none.
+#[test]
+fn the_hand_guided_cases_share_the_operators_push() {
+    let mut cell = PaperCell::build(DEFAULT_SEED).unwrap();
+    let push = cell.docking.push_bias_mm;
+    assert!(push > 0.0);
+    let pushed = cell.scenario().unwrap();
+    cell.docking.push_bias_mm = 0.0;
+    let unpushed = cell.scenario().unwrap();
+    for robot in &cell.robots {
+        let robot_from_world = robot.world_from_robot.inverse();
+        let base = robot.world_from_robot.translation.vector;
+        let mut first_seat_shifts = Vec::new();
+        for case in ["short_hand", "long_hand"] {
+            let a = &pushed.case(&robot.id, case).unwrap().pairs;
+            let b = &unpushed.case(&robot.id, case).unwrap().pairs;
+            let mut from = base;
+            for (p, q) in a.iter().zip(b) {
+                let mut travel = p.target.coords - from;
+                travel.z = 0.0;
+                let expected = robot_from_world.rotation * (travel.normalize() * push);
+                let shift = p.source - q.source;
+                // The robot's own error barely changes over 0.8 mm.
+                assert!(
+                    (shift - expected).norm() < 0.02,
+                    "{} {case} {}: {shift} vs {expected}",
+                    robot.id,
+                    p.label
+                );
+                from = p.target.coords;
+            }
+            first_seat_shifts.push(a[0].source - b[0].source);
+        }
+        // The same push at the shared right-angle seat (to the IK's 1e-6 mm).
+        assert!((first_seat_shifts[0] - first_seat_shifts[1]).norm() < 1e-3);
+        assert_eq!(
+            pushed.case(&robot.id, "cop").unwrap(),
+            unpushed.case(&robot.id, "cop").unwrap()
+        );
+    }
+    assert_eq!(pushed.verification, unpushed.verification);
+}

@@ -152,8 +152,8 @@ impl CopPlate {
             let turn = normal(rng, self.placement_std_deg).to_radians();
             // The error in the sensor's own frame: shifted in its plane and
             // turned about its normal.
-            true_world_from_sensor = self.world_from_sensor
-                * Isometry3::new(shift, Vector3::z() * turn);
+            true_world_from_sensor =
+                self.world_from_sensor * Isometry3::new(shift, Vector3::z() * turn);
         }
         BuiltPlate {
             plate: *self,
