@@ -73,7 +73,7 @@ pub struct RegistrationCase {
     pub robot: String,
     /// The case (`"short_hand"`, `"long_hand"`, `"cop"`).
     pub case: String,
-    /// How the points were acquired (`"hand_guided_seat"`, `"force_plate_cop"`).
+    /// How the points were acquired (`"hand_guided_seat"`, `"force_controlled_seat"`, `"force_plate_cop"`).
     pub acquisition: String,
     /// The pairs in order p1, p2, p3, …: source = robot frame, target = world.
     pub pairs: Vec<LabelledPair>,

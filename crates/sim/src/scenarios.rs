@@ -29,8 +29,8 @@ pub const SCENARIOS: [ScenarioInfo; 7] = [
     ScenarioInfo {
         name: "many-points",
         default_seed: paper::DEFAULT_SEED,
-        summary: "the paper cell plus a grid of hand-guided seats over the work volume \
-                  (least squares, local registrations)",
+        summary: "the paper cell plus a grid of seats over the work volume, inserted under \
+                  force control (least squares, local registrations)",
     },
     ScenarioInfo {
         name: "outliers",

@@ -2,10 +2,14 @@
 //! budgets and acquisition models as [`crate::paper`], drawn from the seed):
 //!
 //! - [`many_points`] (`many-points`): besides the paper's cases, a `seat_grid`
-//!   case per robot of up to 25 hand-guided seats spread over the work volume
-//!   (a 5 × 5 grid, 250 mm apart, x 100–1100 mm, y −500–500 mm, z 10 mm; seats
-//!   out of either arm's reach dropped), for least squares and local
-//!   registrations.
+//!   case per robot of up to 25 seats spread over the work volume (a 5 × 5
+//!   grid, 250 mm apart, x 100–1100 mm, y −500–500 mm, z 10 mm; seats out of
+//!   either arm's reach dropped), for least squares and local registrations.
+//!   The robot finds them the way the paper's verification seats are found:
+//!   commanded near each seat and inserted under force control along its
+//!   axis, so they carry the docking's clearance and seating errors but not
+//!   the operator's push of the hand-guided cases
+//!   ([`crate::acquisition::docking::SeatDocking::push_bias_mm`]).
 //! - [`outliers`] (`outliers`): `many-points` with two gross errors in each
 //!   robot's `seat_grid` case: the third seat docked in the next seat's hole
 //!   (the robot point is 250 mm from where its label says; label suffix
@@ -57,15 +61,10 @@ fn add_seat_grid(cell: &PaperCell, scenario: &mut Scenario) -> Result<(), SimErr
     for (k, robot) in cell.robots.iter().enumerate() {
         let mut draws = rng(cell.seed, GRID_STREAM + k as u64);
         let mut pairs = Vec::with_capacity(seats.len());
-        let mut from = robot.base_in_world();
         for (i, seat) in seats.iter().enumerate() {
-            let docked = robot.dock_from(
-                &robot.natural_tool_down_at(seat),
-                &from,
-                &cell.docking,
-                &mut draws,
-            )?;
-            from = *seat;
+            // Inserted under force control along the seat's axis: no push.
+            let docked =
+                robot.dock(&robot.natural_tool_down_at(seat), &cell.docking, &mut draws)?;
             pairs.push(LabelledPair {
                 label: format!("grid_{}", i + 1),
                 source: Point3::from(docked.reported_in_robot.translation.vector),
@@ -75,7 +74,7 @@ fn add_seat_grid(cell: &PaperCell, scenario: &mut Scenario) -> Result<(), SimErr
         scenario.cases.push(RegistrationCase {
             robot: robot.id.clone(),
             case: "seat_grid".to_string(),
-            acquisition: "hand_guided_seat".to_string(),
+            acquisition: "force_controlled_seat".to_string(),
             pairs,
         });
     }
@@ -98,7 +97,7 @@ pub fn many_points(seed: u64) -> Result<Scenario, SimError> {
     add_seat_grid(&cell, &mut scenario)?;
     scenario.name = "many-points".to_string();
     scenario.description = format!(
-        "{} Plus a seat_grid case per robot: hand-guided seats 250 mm apart over the work volume.",
+        "{} Plus a seat_grid case per robot: seats 250 mm apart over the work volume, inserted under force control.",
         scenario.description
     );
     Ok(scenario)
