@@ -20,6 +20,28 @@ pub struct TriangleGeometry {
     pub p3_distance_from_line: f64,
 }
 
+/// The index of the side (`side_lengths` order) that is shorter than the other
+/// two by a relative 10⁻⁶, in a triangle whose angles are all at least about
+/// 10⁻³ rad (twice its area at least 10⁻³ of the longest side squared) and whose
+/// figures are far from overflow and underflow; `None` otherwise. There the
+/// angle opposite it is the smallest one by far more than its rounding error
+/// (about 10⁻¹³ relative), so no other angle need be computed to find it.
+fn clearly_shortest_side(side_lengths: &[f64; 3], twice_area: f64) -> Option<usize> {
+    const MARGIN: f64 = 1.0 + 1e-6;
+    let longest = side_lengths.iter().copied().fold(0.0_f64, f64::max);
+    let comfortable = (1e-100..1e100).contains(&longest)
+        && side_lengths.iter().all(|s| (1e-100..1e100).contains(s))
+        && twice_area >= 1e-3 * longest * longest;
+    if !comfortable {
+        return None;
+    }
+    let shortest = (0..3).min_by(|&a, &b| side_lengths[a].total_cmp(&side_lengths[b]))?;
+    (0..3)
+        .filter(|&other| other != shortest)
+        .all(|other| side_lengths[other] >= MARGIN * side_lengths[shortest])
+        .then_some(shortest)
+}
+
 impl TriangleGeometry {
     /// The geometry of the triangle `points`, which are pairs `indices` of a problem.
     ///
@@ -39,11 +61,22 @@ impl TriangleGeometry {
             let (u, v) = (a - at, b - at);
             u.cross(&v).norm().atan2(u.dot(&v)).to_degrees()
         };
-        let angles = [angle(p1, p2, p3), angle(p2, p1, p3), angle(p3, p1, p2)];
-        let smallest_angle_deg = angles.iter().copied().fold(f64::INFINITY, f64::min);
         let base = p2 - p1;
+        let twice_area = base.cross(&(p3 - p1)).norm();
+        let smallest_angle_deg = match clearly_shortest_side(&side_lengths, twice_area) {
+            // The smallest angle lies opposite the shortest side (the law of
+            // sines): one arctangent instead of three, the same bits (the 3-point
+            // fit builds this per call, the Monte Carlo per trial).
+            Some(2) => angle(p1, p2, p3),
+            Some(1) => angle(p2, p1, p3),
+            Some(_) => angle(p3, p1, p2),
+            None => [angle(p1, p2, p3), angle(p2, p1, p3), angle(p3, p1, p2)]
+                .iter()
+                .copied()
+                .fold(f64::INFINITY, f64::min),
+        };
         let p3_distance_from_line = if side_lengths[0] > 0.0 {
-            base.cross(&(p3 - p1)).norm() / side_lengths[0]
+            twice_area / side_lengths[0]
         } else {
             side_lengths[1]
         };
@@ -53,5 +86,68 @@ impl TriangleGeometry {
             smallest_angle_deg,
             p3_distance_from_line,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Vector3;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// The smallest angle as it was always computed: all three, the least.
+    fn smallest_of_all_three(points: [Point3; 3]) -> f64 {
+        let [p1, p2, p3] = points;
+        let angle = |at: Point3, a: Point3, b: Point3| {
+            let (u, v) = (a - at, b - at);
+            u.cross(&v).norm().atan2(u.dot(&v)).to_degrees()
+        };
+        [angle(p1, p2, p3), angle(p2, p1, p3), angle(p3, p1, p2)]
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    #[test]
+    fn the_one_arctangent_gives_the_bits_of_all_three() {
+        let mut rng = ChaCha8Rng::seed_from_u64(15);
+        let mut shortcuts = 0;
+        for trial in 0..20_000 {
+            // Spreads from 1e-3 to 1e3, some triangles nearly flat, some
+            // isosceles (two equal sides: no shortcut) and some equilateral.
+            let size = 10f64.powi(rng.random_range(-3..=3));
+            let mut point = || {
+                Point3::new(
+                    rng.random_range(-size..size),
+                    rng.random_range(-size..size),
+                    rng.random_range(-size..size),
+                )
+            };
+            let mut points = [point(), point(), point()];
+            match trial % 4 {
+                1 => points[2] = points[0] + (points[1] - points[0]) * 0.5 + Vector3::z() * size * 1e-4,
+                2 => points[2] = points[0] + (points[1] - points[0]) * 0.5 + Vector3::z() * size,
+                3 => {
+                    points = [
+                        Point3::new(0.0, 0.0, 0.0),
+                        Point3::new(size, 0.0, 0.0),
+                        Point3::new(0.5 * size, 0.75f64.sqrt() * size, 0.0),
+                    ]
+                }
+                _ => {}
+            }
+            let geometry = TriangleGeometry::of([0, 1, 2], points);
+            let side_lengths = geometry.side_lengths;
+            let twice_area = (points[1] - points[0]).cross(&(points[2] - points[0])).norm();
+            shortcuts += usize::from(clearly_shortest_side(&side_lengths, twice_area).is_some());
+            assert_eq!(
+                geometry.smallest_angle_deg.to_bits(),
+                smallest_of_all_three(points).to_bits(),
+                "{points:?}"
+            );
+        }
+        // Most random triangles take the shortcut (the test exercises it).
+        assert!(shortcuts > 8_000, "{shortcuts}");
     }
 }

@@ -152,20 +152,43 @@ impl TripleChoice {
     /// assert_eq!(TripleChoice::BestConditioned.select(&problem), Some([0, 1, 3]));
     /// ```
     pub fn select(self, problem: &Problem<'_>) -> Option<[usize; 3]> {
+        if self == TripleChoice::First {
+            // The paper's choice needs no list of the usable pairs (the Monte
+            // Carlo calls this once per trial).
+            return first_usable_triple(problem).0;
+        }
         let usable: Vec<usize> = (0..problem.len())
             .filter(|&i| problem.weight(i) > 0.0)
             .collect();
         if usable.len() < 3 {
             return None;
         }
-        Some(match self {
-            TripleChoice::First => [usable[0], usable[1], usable[2]],
-            TripleChoice::BestConditioned if usable.len() <= EXHAUSTIVE_TRIPLE_LIMIT => {
-                best_triple_exhaustive(problem, &usable)
-            }
-            TripleChoice::BestConditioned => farthest_point_triple(problem, &usable),
+        Some(if usable.len() <= EXHAUSTIVE_TRIPLE_LIMIT {
+            best_triple_exhaustive(problem, &usable)
+        } else {
+            farthest_point_triple(problem, &usable)
         })
     }
+}
+
+/// The first three pairs of positive weight (`None` when there are fewer) and
+/// how many pairs have a positive weight, in one pass and without allocating.
+fn first_usable_triple(problem: &Problem<'_>) -> (Option<[usize; 3]>, usize) {
+    let Some(weights) = problem.weights() else {
+        let n = problem.len();
+        return ((n >= 3).then_some([0, 1, 2]), n);
+    };
+    let mut first = [0; 3];
+    let mut usable = 0;
+    for (index, &weight) in weights.iter().enumerate() {
+        if weight > 0.0 {
+            if usable < 3 {
+                first[usable] = index;
+            }
+            usable += 1;
+        }
+    }
+    ((usable >= 3).then_some(first), usable)
 }
 
 impl std::fmt::Display for TripleChoice {
@@ -295,16 +318,15 @@ impl Estimator for ThreePoint {
         fit_in_scaled_coordinates(problem, self.min_pairs(), true, |problem| {
             problem.validate(self.min_pairs())?;
             let pairs = problem.pairs();
-            let usable = (0..pairs.len())
-                .filter(|&i| problem.weight(i) > 0.0)
-                .count();
-            let indices = self
-                .triple
-                .select(problem)
-                .ok_or(RegistrationError::TooFewPairs {
-                    required: 3,
-                    got: usable,
-                })?;
+            let (first, usable) = first_usable_triple(problem);
+            let indices = match self.triple {
+                TripleChoice::First => first,
+                other => other.select(problem),
+            }
+            .ok_or(RegistrationError::TooFewPairs {
+                required: 3,
+                got: usable,
+            })?;
             let source = indices.map(|i| pairs[i].source);
             let target = indices.map(|i| pairs[i].target);
             let solution = solve(source, target).map_err(|error| match error {
@@ -324,13 +346,15 @@ impl Estimator for ThreePoint {
             );
             // The whole set may be well spread while the triple is not: say so (once:
             // the rich estimate drops this when the pre-fit checks already warned).
-            let ratios = [
-                (Frame::Source, solution.source.collinearity_ratio()),
-                (Frame::Target, solution.target.collinearity_ratio()),
-            ];
-            for (frame, ratio) in ratios {
-                if ratio < NEARLY_COLLINEAR_RATIO {
-                    fit = fit.with_warning(Warning::NearlyCollinear { frame, ratio });
+            for (frame, triangle) in [
+                (Frame::Source, &solution.source),
+                (Frame::Target, &solution.target),
+            ] {
+                if triangle.may_be_nearly_collinear() {
+                    let ratio = triangle.collinearity_ratio();
+                    if ratio < NEARLY_COLLINEAR_RATIO {
+                        fit = fit.with_warning(Warning::NearlyCollinear { frame, ratio });
+                    }
                 }
             }
             // The pairs beyond the triple only verify it; a least-squares fit of all
@@ -570,6 +594,16 @@ impl Triangle {
             }
         }
         Ok(triangle)
+    }
+
+    /// Whether σ₂/σ₁ may lie below [`NEARLY_COLLINEAR_RATIO`]: false when the
+    /// bound σ₂/σ₁ ≥ √P/T (as λ₁ ≤ T) already clears it, compared squared with a
+    /// margin of 10⁻⁶ for rounding, so that a well-shaped triangle costs no square
+    /// root. When true, [`collinearity_ratio`](Self::collinearity_ratio) decides.
+    #[inline(always)]
+    pub(crate) fn may_be_nearly_collinear(&self) -> bool {
+        let bound = NEARLY_COLLINEAR_RATIO * (1.0 + 1e-6) * self.trace;
+        !(self.product >= bound * bound && self.product.is_finite())
     }
 
     /// σ₂/σ₁ of the centred triangle.

@@ -110,8 +110,8 @@ impl MonteCarlo {
             .par_chunks_mut(width)
             .enumerate()
             .map_init(
-                || ideal.clone(),
-                |scratch, (trial, slots)| {
+                || (ideal.clone(), ProgressBatch::new(progress)),
+                |(scratch, counted), (trial, slots)| {
                     let mut rng = trial_rng(seed, trial);
                     for ((noisy, clean), roots) in scratch.iter_mut().zip(&ideal).zip(&square_roots)
                     {
@@ -137,9 +137,7 @@ impl MonteCarlo {
                         }
                         Err(error) => Some((trial, error)),
                     };
-                    if let Some(progress) = progress {
-                        progress.fetch_add(1, Ordering::Relaxed);
-                    }
+                    counted.finished_one();
                     outcome
                 },
             )
@@ -196,8 +194,19 @@ pub fn bootstrap(
         .par_chunks_mut(width)
         .enumerate()
         .map_init(
-            || (Vec::with_capacity(n), Vec::with_capacity(n)),
-            |(resampled, resampled_weights): &mut (Vec<PointPair>, Vec<f64>), (trial, slots)| {
+            || {
+                (
+                    Vec::with_capacity(n),
+                    Vec::with_capacity(n),
+                    ProgressBatch::new(progress),
+                )
+            },
+            |(resampled, resampled_weights, counted): &mut (
+                Vec<PointPair>,
+                Vec<f64>,
+                ProgressBatch<'_>,
+            ),
+             (trial, slots)| {
                 let mut rng = trial_rng(seed, trial);
                 resampled.clear();
                 resampled_weights.clear();
@@ -219,15 +228,59 @@ pub fn bootstrap(
                     }
                     Err(error) => Some((trial, error)),
                 };
-                if let Some(progress) = progress {
-                    progress.fetch_add(1, Ordering::Relaxed);
-                }
+                counted.finished_one();
                 outcome
             },
         )
         .flatten()
         .collect();
     reduce(&errors, width, targets.len(), failures)
+}
+
+/// Trials between two updates of a progress counter.
+const PROGRESS_BATCH: usize = 1024;
+
+/// A worker's count of finished trials, added to the shared progress counter
+/// every [`PROGRESS_BATCH`] trials and when the worker's share is done (on
+/// drop): one atomic update per trial, from every thread on one cache line,
+/// cost more than a 3-point fit.
+struct ProgressBatch<'a> {
+    counter: Option<&'a AtomicUsize>,
+    pending: usize,
+}
+
+impl<'a> ProgressBatch<'a> {
+    fn new(counter: Option<&'a AtomicUsize>) -> Self {
+        Self {
+            counter,
+            pending: 0,
+        }
+    }
+
+    #[inline]
+    fn finished_one(&mut self) {
+        if self.counter.is_some() {
+            self.pending += 1;
+            if self.pending == PROGRESS_BATCH {
+                self.flush();
+            }
+        }
+    }
+
+    fn flush(&mut self) {
+        if let Some(counter) = self.counter
+            && self.pending > 0
+        {
+            counter.fetch_add(self.pending, Ordering::Relaxed);
+            self.pending = 0;
+        }
+    }
+}
+
+impl Drop for ProgressBatch<'_> {
+    fn drop(&mut self) {
+        self.flush();
+    }
 }
 
 /// Three independent standard normal draws.

@@ -69,11 +69,10 @@ pub(crate) fn reduce(
         .map(|(mut norms, covariance)| {
             let n = norms.len() as f64;
             let rms = (norms.iter().map(|e| e * e).sum::<f64>() / n).sqrt();
-            norms.sort_by(f64::total_cmp);
             SampledError {
                 trials: norms.len(),
                 rms,
-                radius_95: empirical_quantile(&norms, RADIUS_PROBABILITY),
+                radius_95: empirical_quantile(&mut norms, RADIUS_PROBABILITY),
                 covariance: covariance / n,
             }
         })
@@ -85,17 +84,54 @@ pub(crate) fn reduce(
     })
 }
 
-/// The `p` quantile of sorted values, linearly interpolated (Hyndman & Fan type 7).
-fn empirical_quantile(sorted: &[f64], p: f64) -> f64 {
-    match sorted.len() {
+/// The `p` quantile of `values`, linearly interpolated between the order
+/// statistics around `p (n − 1)` (Hyndman & Fan type 7). The two order
+/// statistics are found by selection (O(n)), not by sorting; `values` is left
+/// reordered.
+fn empirical_quantile(values: &mut [f64], p: f64) -> f64 {
+    match values.len() {
         0 => 0.0,
-        1 => sorted[0],
+        1 => values[0],
         n => {
+            let position = p * (n - 1) as f64;
+            let below = (position.floor() as usize).min(n - 1);
+            let fraction = position - below as f64;
+            let (_, &mut lower, larger) = values.select_nth_unstable_by(below, f64::total_cmp);
+            // The next order statistic is the least of those above it.
+            let upper = larger.iter().copied().min_by(f64::total_cmp).unwrap_or(lower);
+            lower + fraction * (upper - lower)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_selected_quantile_is_the_sorted_one() {
+        let sorted_quantile = |values: &[f64], p: f64| {
+            let mut sorted = values.to_vec();
+            sorted.sort_by(f64::total_cmp);
+            let n = sorted.len();
             let position = p * (n - 1) as f64;
             let below = position.floor() as usize;
             let above = (below + 1).min(n - 1);
-            let fraction = position - below as f64;
-            sorted[below] + fraction * (sorted[above] - sorted[below])
+            sorted[below] + (position - below as f64) * (sorted[above] - sorted[below])
+        };
+        // A scrambled sequence with repeats.
+        let values: Vec<f64> = (0..1001).map(|i| ((i * 7919) % 613) as f64 * 0.37).collect();
+        for n in [2, 3, 10, 20, 1001] {
+            for p in [0.0, 0.5, 0.95, 0.999, 1.0] {
+                let mut scratch = values[..n].to_vec();
+                assert_eq!(
+                    empirical_quantile(&mut scratch, p).to_bits(),
+                    sorted_quantile(&values[..n], p).to_bits(),
+                    "n {n}, p {p}"
+                );
+            }
         }
+        assert_eq!(empirical_quantile(&mut [4.0], 0.95), 4.0);
+        assert_eq!(empirical_quantile(&mut [], 0.95), 0.0);
     }
 }
