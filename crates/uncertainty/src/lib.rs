@@ -40,7 +40,10 @@
 //!   convention of framereg-fusion's covariance averaging and of the registration
 //!   file), and from it the TRE at any point: RMS, 3×3 covariance
 //!   (`Σ_TRE(y) = J_y Σ_ξ J_yᵀ`) and a 95 % radius from the exact quantile of a
-//!   weighted sum of χ²₁ variables ([`weighted_chi_square_quantile`]).
+//!   weighted sum of χ²₁ variables ([`weighted_chi_square_quantile`]). For
+//!   least squares over all pairs ([`RegistrationCovariance::first_order`]) and
+//!   for the paper's 3-point construction, by its Jacobian with respect to the
+//!   six points ([`RegistrationCovariance::three_point`]).
 //! - [`MonteCarlo`] over any `&dyn Estimator` and [`bootstrap`] over the pairs:
 //!   rayon-parallel, the same bits for a seed on any number of threads.
 //! - [`leave_one_out`]: refit without each pair, and Baarda's w-test naming a
@@ -78,6 +81,7 @@ mod placement;
 mod registration_covariance;
 mod sampling;
 mod target_error;
+mod three_point_covariance;
 mod trial_rng;
 
 pub use chi_square_mixture::{radius_of, weighted_chi_square_cdf, weighted_chi_square_quantile};

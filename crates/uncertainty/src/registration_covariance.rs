@@ -29,9 +29,10 @@
 //! trace is exactly the Fitzpatrick–West–Maurer formula, see
 //! [`fitzpatrick_tre`](crate::fitzpatrick_tre)). Valid while the noise is small
 //! against the extent of the points. It describes least squares: a method that
-//! fits a subset exactly (the paper's 3-point method on ≥ 4 pairs) or rejects
-//! pairs has another covariance; the Monte Carlo of
-//! [`MonteCarlo`](crate::MonteCarlo) measures any method's.
+//! fits a subset exactly or rejects pairs has another covariance: the paper's
+//! 3-point method's is [`RegistrationCovariance::three_point`] (by its own
+//! Jacobian), and the Monte Carlo of [`MonteCarlo`](crate::MonteCarlo) measures
+//! any method's.
 
 use framereg_core::{Isometry3, Matrix3, Point3, PointPair, Vector3};
 use nalgebra::{Cholesky, Matrix3x6, Matrix6};
@@ -188,6 +189,20 @@ impl RegistrationCovariance {
         })
     }
 
+    /// A covariance `Σ_ξ` about the target frame's origin, with the point its
+    /// translation part is best stated about (target frame).
+    pub(crate) fn from_parts(
+        target_from_source: Isometry3,
+        covariance: Matrix6<f64>,
+        centroid: Vector3,
+    ) -> Self {
+        Self {
+            target_from_source,
+            covariance,
+            centroid,
+        }
+    }
+
     /// The registration whose covariance this is.
     pub fn target_from_source(&self) -> &Isometry3 {
         &self.target_from_source
@@ -208,7 +223,8 @@ impl RegistrationCovariance {
     }
 
     /// The weighted centroid of the mapped points (target frame): where rotation
-    /// and translation errors of the fit are uncorrelated.
+    /// and translation errors of a least-squares fit are uncorrelated (for
+    /// [`three_point`](Self::three_point), the centroid of the three points used).
     pub fn centroid(&self) -> Point3 {
         Point3::from(self.centroid)
     }

@@ -98,7 +98,11 @@ fn empirical_quantile(values: &mut [f64], p: f64) -> f64 {
             let fraction = position - below as f64;
             let (_, &mut lower, larger) = values.select_nth_unstable_by(below, f64::total_cmp);
             // The next order statistic is the least of those above it.
-            let upper = larger.iter().copied().min_by(f64::total_cmp).unwrap_or(lower);
+            let upper = larger
+                .iter()
+                .copied()
+                .min_by(f64::total_cmp)
+                .unwrap_or(lower);
             lower + fraction * (upper - lower)
         }
     }
@@ -120,7 +124,9 @@ mod tests {
             sorted[below] + (position - below as f64) * (sorted[above] - sorted[below])
         };
         // A scrambled sequence with repeats.
-        let values: Vec<f64> = (0..1001).map(|i| ((i * 7919) % 613) as f64 * 0.37).collect();
+        let values: Vec<f64> = (0..1001)
+            .map(|i| ((i * 7919) % 613) as f64 * 0.37)
+            .collect();
         for n in [2, 3, 10, 20, 1001] {
             for p in [0.0, 0.5, 0.95, 0.999, 1.0] {
                 let mut scratch = values[..n].to_vec();

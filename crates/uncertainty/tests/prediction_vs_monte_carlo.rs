@@ -1,13 +1,15 @@
 //! The evidence of issue 15: the first-order predictions agree with Monte Carlo
 //! within 5 %, for isotropic and anisotropic noise, N from 3 to 50, targets near
 //! and far from the points; and for isotropic noise the general first-order TRE is
-//! the Fitzpatrick–West–Maurer formula.
+//! the Fitzpatrick–West–Maurer formula. The paper's 3-point method has its own
+//! first-order covariance (its Jacobian), held to the same 5 % against the
+//! Monte Carlo of `ThreePoint` itself.
 
 mod common;
 
 use common::*;
 use framereg_core::Point3;
-use framereg_estimators::Kabsch;
+use framereg_estimators::{Kabsch, ThreePoint};
 use framereg_uncertainty::{MonteCarlo, NoiseModel, RegistrationCovariance, fitzpatrick_tre};
 
 /// Trials per configuration: the RMS of a χ²₁-like error is then known to about
@@ -118,5 +120,65 @@ fn the_rms_field_of_error_maps_is_the_per_point_prediction() {
             (fast / full - 1.0).abs() < 1e-10,
             "{target:?}: {fast} vs {full}"
         );
+    }
+}
+
+fn check_three_point(n: usize, seed: u64, anisotropic: bool) {
+    let mut rng = rng(seed);
+    let points = layout(&mut rng, n, [0.0, 0.0, 0.0], [300.0, 250.0, 120.0]);
+    let transform = cell_transform();
+    let pairs = exact_pairs(&points, &transform);
+    let noise = if anisotropic {
+        NoiseModel::per_point(anisotropic_covariances(&mut rng, n))
+    } else {
+        NoiseModel::from_fle(0.5).unwrap()
+    };
+    // The paper's method uses the first three pairs; the others only verify.
+    let predicted =
+        RegistrationCovariance::three_point(&pairs, None, &transform, &noise, [0, 1, 2]).unwrap();
+    let targets = targets();
+    let sampled = MonteCarlo::new(TRIALS)
+        .with_seed(seed)
+        .run(
+            &ThreePoint::new(),
+            &pairs,
+            None,
+            &transform,
+            &noise,
+            &targets,
+            None,
+        )
+        .unwrap();
+    assert_eq!(sampled.failed_trials, 0);
+    let least_squares =
+        RegistrationCovariance::first_order(&pairs, None, &transform, &noise).unwrap();
+    for (target, measured) in targets.iter().zip(&sampled.targets) {
+        let prediction = predicted.target_error(target).unwrap();
+        let rms_ratio = prediction.rms / measured.rms;
+        let radius_ratio = prediction.radius_95 / measured.radius_95;
+        assert!(
+            (rms_ratio - 1.0).abs() < TOLERANCE && (radius_ratio - 1.0).abs() < TOLERANCE,
+            "three-point, N = {n}, anisotropic {anisotropic}, target {target:?}: predicted rms \
+             {} r95 {}, Monte Carlo rms {} r95 {}",
+            prediction.rms,
+            prediction.radius_95,
+            measured.rms,
+            measured.radius_95
+        );
+        // With more pairs than three, least squares over all of them is better
+        // than the construction on three: the two predictions differ.
+        if n > 3 {
+            assert!(
+                least_squares.target_rms(target) < prediction.rms,
+                "{target:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn three_point_predictions_agree_with_monte_carlo() {
+    for (n, seed, anisotropic) in [(3, 51, false), (3, 52, true), (6, 53, false), (6, 54, true)] {
+        check_three_point(n, seed, anisotropic);
     }
 }
