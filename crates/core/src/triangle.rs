@@ -126,7 +126,10 @@ mod tests {
             };
             let mut points = [point(), point(), point()];
             match trial % 4 {
-                1 => points[2] = points[0] + (points[1] - points[0]) * 0.5 + Vector3::z() * size * 1e-4,
+                1 => {
+                    points[2] =
+                        points[0] + (points[1] - points[0]) * 0.5 + Vector3::z() * size * 1e-4
+                }
                 2 => points[2] = points[0] + (points[1] - points[0]) * 0.5 + Vector3::z() * size,
                 3 => {
                     points = [
@@ -139,7 +142,9 @@ mod tests {
             }
             let geometry = TriangleGeometry::of([0, 1, 2], points);
             let side_lengths = geometry.side_lengths;
-            let twice_area = (points[1] - points[0]).cross(&(points[2] - points[0])).norm();
+            let twice_area = (points[1] - points[0])
+                .cross(&(points[2] - points[0]))
+                .norm();
             shortcuts += usize::from(clearly_shortest_side(&side_lengths, twice_area).is_some());
             assert_eq!(
                 geometry.smallest_angle_deg.to_bits(),
