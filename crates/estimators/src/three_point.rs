@@ -341,9 +341,10 @@ impl Estimator for ThreePoint {
                 other => other,
             })?;
 
-            let mut fit = Fit::new(solution.target_from_source, 1.0).with_report(
-                MethodReport::ThreePoint(TriangleGeometry::of(indices, source)),
-            );
+            // Built in place: the builder methods move the whole `Fit` each time,
+            // a copy that was a sixth of this fit's instructions.
+            let mut fit = Fit::new(solution.target_from_source, 1.0);
+            fit.report = MethodReport::ThreePoint(TriangleGeometry::of(indices, source));
             // The whole set may be well spread while the triple is not: say so (once:
             // the rich estimate drops this when the pre-fit checks already warned).
             for (frame, triangle) in [
@@ -353,7 +354,7 @@ impl Estimator for ThreePoint {
                 if triangle.may_be_nearly_collinear() {
                     let ratio = triangle.collinearity_ratio();
                     if ratio < NEARLY_COLLINEAR_RATIO {
-                        fit = fit.with_warning(Warning::NearlyCollinear { frame, ratio });
+                        fit.warnings.push(Warning::NearlyCollinear { frame, ratio });
                     }
                 }
             }
