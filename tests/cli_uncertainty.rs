@@ -171,8 +171,17 @@ fn uncertainty_json_has_the_issue_fields_and_agrees_with_its_monte_carlo() {
     target_keys.sort_unstable();
     assert_eq!(
         target_keys,
-        ["covariance", "monte_carlo", "point", "radius_95", "rms"]
+        [
+            "bootstrap",
+            "covariance",
+            "monte_carlo",
+            "point",
+            "radius_95",
+            "rms"
+        ]
     );
+    // No --bootstrap: its field is there, and null.
+    assert_eq!(near["bootstrap"], Value::Null);
     assert_eq!(near["point"], serde_json::json!([200.0, 200.0, 100.0]));
     assert!(far["rms"].as_f64().unwrap() > 2.0 * near["rms"].as_f64().unwrap());
     for target in targets {

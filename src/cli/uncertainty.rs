@@ -9,11 +9,11 @@ use std::time::Duration;
 use clap::Args;
 use serde::Serialize;
 
-use framereg::core::Point3;
-use framereg::estimate::registry;
+use framereg::core::{Point3, Problem};
+use framereg::estimate::{TripleChoice, registry};
 use framereg::uncertainty::{
-    FleSource, MonteCarlo, NoiseModel, RegistrationCovariance, SampledError, TargetError,
-    UncertaintyError,
+    FleSource, MonteCarlo, NoiseModel, RegistrationCovariance, Sampled, SampledError, TargetError,
+    UncertaintyError, bootstrap,
 };
 
 use super::covariance_columns::read_pairs_with_covariances;
@@ -28,8 +28,11 @@ use super::targets::read_targets;
 /// weighted least squares over all pairs).
 const LEAST_SQUARES: [&str; 2] = ["kabsch", "horn"];
 
-/// Monte Carlo runs of at least this many trials show a progress bar (on a
-/// terminal).
+/// The paper's 3-point method, whose own first-order covariance is predicted.
+const THREE_POINT: &str = "three-point";
+
+/// Monte Carlo and bootstrap runs of at least this many trials show a progress
+/// bar (on a terminal).
 const PROGRESS_TRIALS: usize = 20_000;
 
 pub const LONG_ABOUT: &str = "\
@@ -41,8 +44,9 @@ given with --fle, or read from per-point covariance columns of PAIRS.csv \
 same with dst_ in the target frame, in the file's unit squared), or estimated from \
 the residuals (sigma^2 = sum |e_i|^2 / (3N - 6) per axis; --fle-from-residuals forces \
 this even when covariance columns are present). From it and the layout of the \
-pairs, the first-order covariance of the least-squares registration follows, and \
-at each target (TARGETS.csv: x,y,z and optionally name, in the source frame) the \
+pairs, the first-order covariance of the registration follows (that of least \
+squares over all pairs, or for a three-point registration that of the paper's \
+construction on its first three pairs, by its Jacobian), and at each target (TARGETS.csv: x,y,z and optionally name, in the source frame) the \
 RMS error (the TRE), its 3x3 covariance and the radius holding the error with 95 % \
 probability (the quantile of a weighted sum of chi-square variables, not a \
 Gaussian shortcut).
@@ -53,7 +57,10 @@ verification points, compare their measured error with this prediction.
 
 --monte-carlo N re-runs the registration's method N times on noise drawn from \
 the same model and reports the sampled RMS and 95 % radius beside the prediction. \
---verify VERIFY.csv (a pair file of points not used in the fit) reports their \
+--bootstrap N refits N resamples of the pairs (with replacement) and reports the \
+same; it needs no noise model and sees what the residuals show, but read it for \
+ten pairs or more. Both use --seed and give the same numbers on any number of \
+threads. --verify VERIFY.csv (a pair file of points not used in the fit) reports their \
 measured error beside the predicted one.";
 
 const AFTER_HELP: &str = "\
@@ -65,7 +72,8 @@ JSON fields: fle {value, from (residuals, given or covariances)}, covariance (6x
 of [omega (rad), nu], a left perturbation in the target frame, nu stated at \
 covariance_origin), covariance_origin (the centroid of the mapped pairs, target \
 frame), targets [{point (as given, source frame), rms, covariance (3x3, target \
-frame), radius_95, monte_carlo {trials, rms, radius_95} or null}]; with --verify also \
+frame), radius_95, monte_carlo {trials, rms, radius_95} or null, bootstrap {trials, \
+rms, radius_95} or null}]; with --verify also \
 verification {points [{line, measured, predicted_rms}], measured_rms, predicted_rms}.";
 
 /// Arguments of `framereg uncertainty`.
@@ -96,7 +104,11 @@ pub struct UncertaintyArgs {
     #[arg(long, value_name = "N")]
     pub monte_carlo: Option<usize>,
 
-    /// Seed of the Monte Carlo trials.
+    /// Also refit this many bootstrap resamples of the pairs.
+    #[arg(long, value_name = "N")]
+    pub bootstrap: Option<usize>,
+
+    /// Seed of the Monte Carlo trials and the bootstrap resamples.
     #[arg(long, value_name = "N", default_value_t = framereg::core::DEFAULT_SEED)]
     pub seed: u64,
 
@@ -130,11 +142,22 @@ struct FleJson {
     from: FleSource,
 }
 
+/// A sampling run's figures at one target (Monte Carlo or bootstrap).
 #[derive(Debug, Serialize)]
-struct MonteCarloJson {
+struct SampledJson {
     trials: usize,
     rms: f64,
     radius_95: f64,
+}
+
+impl SampledJson {
+    fn of(sampled: &SampledError) -> Self {
+        Self {
+            trials: sampled.trials,
+            rms: sampled.rms,
+            radius_95: sampled.radius_95,
+        }
+    }
 }
 
 #[derive(Debug, Serialize)]
@@ -143,7 +166,8 @@ struct TargetJson {
     rms: f64,
     covariance: [[f64; 3]; 3],
     radius_95: f64,
-    monte_carlo: Option<MonteCarloJson>,
+    monte_carlo: Option<SampledJson>,
+    bootstrap: Option<SampledJson>,
 }
 
 #[derive(Debug, Serialize)]
@@ -185,8 +209,10 @@ pub fn run(args: &UncertaintyArgs) -> Result<(), CliError> {
         ));
     }
     let transform = registration.target_from_source;
-    if let Some(method) = registration.file.method.as_deref()
+    let method = registration.file.method.as_deref();
+    if let Some(method) = method
         && !LEAST_SQUARES.contains(&method)
+        && method != THREE_POINT
     {
         warn(&[format!(
             "{registration_name} was fitted by {method}; the prediction is that of a \
@@ -205,22 +231,41 @@ pub fn run(args: &UncertaintyArgs) -> Result<(), CliError> {
         _ => NoiseModel::from_residuals(&input.pairs, weights, &transform)
             .map_err(|e| CliError::input(Location::file(&input.file), e.to_string()))?,
     };
-    let covariance = RegistrationCovariance::first_order(&input.pairs, weights, &transform, &noise)
-        .map_err(|e| CliError::input(Location::file(&input.file), e.to_string()))?;
+    let covariance = if method == Some(THREE_POINT) {
+        // The paper's construction on the triple it used (the default choice,
+        // the first three pairs of positive weight: the file records no other).
+        let mut problem = Problem::new(&input.pairs);
+        if let Some(weights) = weights {
+            problem = problem.with_weights(weights);
+        }
+        let triple = TripleChoice::First.select(&problem).ok_or_else(|| {
+            CliError::input(
+                Location::file(&input.file),
+                "a three-point registration needs three pairs of positive weight",
+            )
+        })?;
+        RegistrationCovariance::three_point(&input.pairs, weights, &transform, &noise, triple)
+    } else {
+        RegistrationCovariance::first_order(&input.pairs, weights, &transform, &noise)
+    }
+    .map_err(|e| CliError::input(Location::file(&input.file), e.to_string()))?;
     let targets = read_targets(&args.targets)?;
     let predicted = covariance
         .target_errors(&targets.points)
         .map_err(|e| CliError::Failed(e.to_string()))?;
+    let sampler = Sampler {
+        seed: args.seed,
+        method,
+        input,
+        transform: &transform,
+        targets: &targets.points,
+    };
     let sampled = match args.monte_carlo {
-        Some(trials) => Some(monte_carlo(
-            trials,
-            args.seed,
-            registration.file.method.as_deref(),
-            input,
-            &transform,
-            &noise,
-            &targets.points,
-        )?),
+        Some(trials) => Some(sampler.run(Sampling::MonteCarlo(&noise), trials)?),
+        None => None,
+    };
+    let resampled = match args.bootstrap {
+        Some(trials) => Some(sampler.run(Sampling::Bootstrap, trials)?),
         None => None,
     };
     let origin = covariance.centroid();
@@ -248,11 +293,8 @@ pub fn run(args: &UncertaintyArgs) -> Result<(), CliError> {
                 rms: error.rms,
                 covariance: error.covariance.transpose().into(),
                 radius_95: error.radius_95,
-                monte_carlo: sampled.as_ref().map(|s| MonteCarloJson {
-                    trials: s[k].trials,
-                    rms: s[k].rms,
-                    radius_95: s[k].radius_95,
-                }),
+                monte_carlo: sampled.as_ref().map(|s| SampledJson::of(&s[k])),
+                bootstrap: resampled.as_ref().map(|s| SampledJson::of(&s[k])),
             })
             .collect(),
         verification: match &args.verify {
@@ -266,8 +308,12 @@ pub fn run(args: &UncertaintyArgs) -> Result<(), CliError> {
         let unit = registration.file.unit.clone();
         print(&readable(
             &report,
-            &predicted,
-            sampled.as_deref(),
+            &Columns {
+                predicted: &predicted,
+                monte_carlo: sampled.as_deref(),
+                bootstrap: resampled.as_deref(),
+                three_point: method == Some(THREE_POINT),
+            },
             targets.names.as_deref(),
             unit,
         ))
@@ -309,32 +355,94 @@ fn verification(
     })
 }
 
-/// The Monte Carlo of the registration's method (Kabsch when the file names
-/// none), with a progress bar on a terminal for long runs.
-fn monte_carlo(
-    trials: usize,
+/// Which sampling run: the Monte Carlo under a noise model, or the bootstrap
+/// over the pairs.
+#[derive(Clone, Copy)]
+enum Sampling<'a> {
+    MonteCarlo(&'a NoiseModel),
+    Bootstrap,
+}
+
+impl Sampling<'_> {
+    /// The option that asked for it, and its name on the progress bar.
+    fn names(self) -> (&'static str, &'static str) {
+        match self {
+            Sampling::MonteCarlo(_) => ("--monte-carlo", "Monte Carlo"),
+            Sampling::Bootstrap => ("--bootstrap", "bootstrap"),
+        }
+    }
+}
+
+/// What a sampling run re-fits: the registration's method (Kabsch when the file
+/// names none) on the pairs, and where it measures the error.
+struct Sampler<'a> {
     seed: u64,
-    method: Option<&str>,
-    input: &super::csv_input::PairsFile,
-    transform: &framereg::core::Isometry3,
-    noise: &NoiseModel,
-    targets: &[Point3],
-) -> Result<Vec<SampledError>, CliError> {
-    let method = method.unwrap_or("kabsch");
-    let estimator = registry::create(method, &[]).map_err(|e| {
-        CliError::Failed(format!("cannot re-run {method:?} for the Monte Carlo: {e}"))
-    })?;
+    method: Option<&'a str>,
+    input: &'a super::csv_input::PairsFile,
+    transform: &'a framereg::core::Isometry3,
+    targets: &'a [Point3],
+}
+
+impl Sampler<'_> {
+    /// Runs `trials` trials of `sampling`, with a progress bar on a terminal for
+    /// long runs.
+    fn run(&self, sampling: Sampling<'_>, trials: usize) -> Result<Vec<SampledError>, CliError> {
+        let (option, label) = sampling.names();
+        let method = self.method.unwrap_or("kabsch");
+        let estimator = registry::create(method, &[]).map_err(|e| {
+            CliError::Failed(format!("cannot re-run {method:?} for the {label}: {e}"))
+        })?;
+        let weights = self.input.weights.as_deref();
+        let show = trials >= PROGRESS_TRIALS && std::io::stderr().is_terminal();
+        let result = with_progress(label, trials, show, |done| match sampling {
+            Sampling::MonteCarlo(noise) => MonteCarlo::new(trials).with_seed(self.seed).run(
+                estimator.as_ref(),
+                &self.input.pairs,
+                weights,
+                self.transform,
+                noise,
+                self.targets,
+                Some(done),
+            ),
+            Sampling::Bootstrap => bootstrap(
+                estimator.as_ref(),
+                &self.input.pairs,
+                weights,
+                self.transform,
+                self.targets,
+                trials,
+                self.seed,
+                Some(done),
+            ),
+        });
+        match result {
+            Ok(sampled) => Ok(sampled.targets),
+            Err(UncertaintyError::NoTrials) => {
+                Err(CliError::usage(format!("{option} needs at least 1 trial")))
+            }
+            Err(other) => Err(CliError::Failed(format!("{label}: {other}"))),
+        }
+    }
+}
+
+/// Runs `work` with a counter of finished trials, drawing a progress bar from
+/// it on stderr every 200 ms while `show`.
+fn with_progress(
+    label: &str,
+    trials: usize,
+    show: bool,
+    work: impl FnOnce(&AtomicUsize) -> Result<Sampled, UncertaintyError>,
+) -> Result<Sampled, UncertaintyError> {
     let done = AtomicUsize::new(0);
     let finished = AtomicBool::new(false);
-    let show = trials >= PROGRESS_TRIALS && std::io::stderr().is_terminal();
-    let result = std::thread::scope(|scope| {
+    std::thread::scope(|scope| {
         if show {
             scope.spawn(|| {
                 while !finished.load(Ordering::Relaxed) {
-                    let count = done.load(Ordering::Relaxed);
+                    let count = done.load(Ordering::Relaxed).min(trials);
                     let filled = 40 * count / trials.max(1);
                     eprint!(
-                        "\rMonte Carlo [{}{}] {count}/{trials}",
+                        "\r{label} [{}{}] {count}/{trials}",
                         "#".repeat(filled),
                         " ".repeat(40 - filled)
                     );
@@ -343,32 +451,25 @@ fn monte_carlo(
                 eprintln!();
             });
         }
-        let result = MonteCarlo::new(trials).with_seed(seed).run(
-            estimator.as_ref(),
-            &input.pairs,
-            input.weights.as_deref(),
-            transform,
-            noise,
-            targets,
-            Some(&done),
-        );
+        let result = work(&done);
         finished.store(true, Ordering::Relaxed);
         result
-    });
-    match result {
-        Ok(sampled) => Ok(sampled.targets),
-        Err(UncertaintyError::NoTrials) => {
-            Err(CliError::usage("--monte-carlo needs at least 1 trial"))
-        }
-        Err(other) => Err(CliError::Failed(format!("Monte Carlo: {other}"))),
-    }
+    })
+}
+
+/// The per-target figures of the readable report's table.
+struct Columns<'a> {
+    predicted: &'a [TargetError],
+    monte_carlo: Option<&'a [SampledError]>,
+    bootstrap: Option<&'a [SampledError]>,
+    /// Whether the prediction is the 3-point construction's (not least squares').
+    three_point: bool,
 }
 
 /// The readable report.
 fn readable(
     report: &UncertaintyJson,
-    predicted: &[TargetError],
-    sampled: Option<&[SampledError]>,
+    columns: &Columns<'_>,
     names: Option<&[String]>,
     unit: Option<String>,
 ) -> String {
@@ -397,12 +498,21 @@ fn readable(
         fixed(c[4][4].sqrt(), 6),
         fixed(c[5][5].sqrt(), 6),
     ));
+    if columns.three_point {
+        out.push_str(
+            "  (the paper's three-point construction on its first three pairs: p1 is mapped \
+             exactly, p2 gives the direction, p3 the plane)\n",
+        );
+    }
     let mut header = vec!["target", "x", "y", "z", "rms", "radius 95%"];
-    if sampled.is_some() {
+    if columns.monte_carlo.is_some() {
         header.extend(["MC rms", "MC radius 95%"]);
     }
+    if columns.bootstrap.is_some() {
+        header.extend(["bootstrap rms", "bootstrap radius 95%"]);
+    }
     let mut table = Table::new(&header);
-    for (k, (target, error)) in report.targets.iter().zip(predicted).enumerate() {
+    for (k, (target, error)) in report.targets.iter().zip(columns.predicted).enumerate() {
         let name = names.map_or_else(|| k.to_string(), |n| n[k].clone());
         let mut row = vec![
             name,
@@ -412,7 +522,10 @@ fn readable(
             fixed(error.rms, 6),
             fixed(error.radius_95, 6),
         ];
-        if let Some(sampled) = sampled {
+        for sampled in [columns.monte_carlo, columns.bootstrap]
+            .into_iter()
+            .flatten()
+        {
             row.push(fixed(sampled[k].rms, 6));
             row.push(fixed(sampled[k].radius_95, 6));
         }
