@@ -511,11 +511,36 @@ fn verification_points_are_reported_beside_the_prediction() {
     assert!(measured < 2.0 * predicted, "{measured} vs {predicted}");
     let value = json(&run(&off, true));
     assert!(value["verification"]["measured_rms"].as_f64().unwrap() > 1.5);
+    // The measured error field (a Gaussian process on the verification errors)
+    // at the target: the cell's 2-unit shift, beside a predicted error of a
+    // fraction of that.
+    assert_eq!(value["verification"]["measured_field_model"], "gp");
+    let target = &value["targets"][0];
+    let field = &target["measured_field"];
+    let norm = field["norm"].as_f64().unwrap();
+    assert!((norm - 2.0).abs() < 0.3, "measured field {field}");
+    assert!(
+        (field["error"][0].as_f64().unwrap() - 2.0).abs() < 0.3,
+        "{field}"
+    );
+    assert!(field["sigma"].as_f64().unwrap() >= 0.0);
+    assert!(norm > 4.0 * target["rms"].as_f64().unwrap(), "{target}");
+    // The same cell's verification points measure a small field.
+    let good_value = json(&run(&good, true));
+    let good_norm = good_value["targets"][0]["measured_field"]["norm"]
+        .as_f64()
+        .unwrap();
+    assert!(good_norm < 0.5, "{good_norm}");
     let out = run(&off, false);
     assert_success(&out);
     assert_mentions(
         &stdout(&out),
-        &["verification points (6)", "mostly systematic"],
+        &[
+            "verification points (6)",
+            "mostly systematic",
+            "measured field",
+            "uncorrelated",
+        ],
     );
     // Without --verify the JSON has no verification field (the fields only).
     let out = framereg(&[
@@ -528,5 +553,7 @@ fn verification_points_are_reported_beside_the_prediction() {
         p(&targets),
         "--json",
     ]);
-    assert!(json(&out).get("verification").is_none());
+    let value = json(&out);
+    assert!(value.get("verification").is_none());
+    assert!(value["targets"][0].get("measured_field").is_none());
 }

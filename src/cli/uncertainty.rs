@@ -9,8 +9,9 @@ use std::time::Duration;
 use clap::Args;
 use serde::Serialize;
 
-use framereg::core::{Point3, Problem};
+use framereg::core::{Point3, Problem, Vector3};
 use framereg::estimate::{TripleChoice, registry};
+use framereg::fuse::field::{GaussianProcess, GpConfig};
 use framereg::uncertainty::{
     FleSource, MonteCarlo, NoiseModel, RegistrationCovariance, Sampled, SampledError, TargetError,
     UncertaintyError, bootstrap,
@@ -61,7 +62,10 @@ the same model and reports the sampled RMS and 95 % radius beside the prediction
 same; it needs no noise model and sees what the residuals show, but read it for \
 ten pairs or more. Both use --seed and give the same numbers on any number of \
 threads. --verify VERIFY.csv (a pair file of points not used in the fit) reports their \
-measured error beside the predicted one.";
+measured error beside the predicted one, and the measured error field at every \
+target: framereg-fusion's Gaussian process fitted on the verification errors, \
+beside the predicted RMS. A measured field well above the prediction is the \
+robot's systematic error, which more points do not average out.";
 
 const AFTER_HELP: &str = "\
 Examples:
@@ -74,7 +78,9 @@ covariance_origin), covariance_origin (the centroid of the mapped pairs, target 
 frame), targets [{point (as given, source frame), rms, covariance (3x3, target \
 frame), radius_95, monte_carlo {trials, rms, radius_95} or null, bootstrap {trials, \
 rms, radius_95} or null}]; with --verify also \
-verification {points [{line, measured, predicted_rms}], measured_rms, predicted_rms}.";
+verification {points [{line, measured, predicted_rms}], measured_rms, predicted_rms, \
+measured_field_model (\"gp\" or null)} and per target measured_field {error [x,y,z], \
+norm, sigma}.";
 
 /// Arguments of `framereg uncertainty`.
 #[derive(Debug, Args)]
@@ -134,6 +140,22 @@ struct VerificationJson {
     points: Vec<VerificationPointJson>,
     measured_rms: f64,
     predicted_rms: f64,
+    /// The model of the measured error field at the targets (`"gp"`), or null
+    /// when it could not be fitted (the reason is warned).
+    measured_field_model: Option<&'static str>,
+}
+
+/// The measured error field at one target: framereg-fusion's Gaussian process
+/// fitted on the verification points' errors `q − T̂ p`.
+#[derive(Debug, Serialize)]
+struct MeasuredFieldJson {
+    /// The field's error vector at the target (target frame axes).
+    error: [f64; 3],
+    /// Its length, beside the predicted `rms`.
+    norm: f64,
+    /// The process's standard deviation there (large far from the
+    /// verification points, where the field is only its mean).
+    sigma: f64,
 }
 
 #[derive(Debug, Serialize)]
@@ -168,6 +190,9 @@ struct TargetJson {
     radius_95: f64,
     monte_carlo: Option<SampledJson>,
     bootstrap: Option<SampledJson>,
+    /// With --verify only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    measured_field: Option<MeasuredFieldJson>,
 }
 
 #[derive(Debug, Serialize)]
@@ -268,6 +293,16 @@ pub fn run(args: &UncertaintyArgs) -> Result<(), CliError> {
         Some(trials) => Some(sampler.run(Sampling::Bootstrap, trials)?),
         None => None,
     };
+    let verify = match &args.verify {
+        Some(path) => Some(super::csv_input::read_pairs(
+            path,
+            super::csv_input::DEFAULT_MAX_PAIRS,
+        )?),
+        None => None,
+    };
+    let field = verify
+        .as_ref()
+        .and_then(|verify| measured_field(verify, &transform, &targets.points));
     let origin = covariance.centroid();
     let about = covariance.about(&origin);
     let mut rows = [[0.0; 6]; 6];
@@ -295,12 +330,20 @@ pub fn run(args: &UncertaintyArgs) -> Result<(), CliError> {
                 radius_95: error.radius_95,
                 monte_carlo: sampled.as_ref().map(|s| SampledJson::of(&s[k])),
                 bootstrap: resampled.as_ref().map(|s| SampledJson::of(&s[k])),
+                measured_field: field.as_ref().map(|f| {
+                    let (error, variance) = f[k];
+                    MeasuredFieldJson {
+                        error: error.into(),
+                        norm: error.norm(),
+                        sigma: variance.max(0.0).sqrt(),
+                    }
+                }),
             })
             .collect(),
-        verification: match &args.verify {
-            Some(path) => Some(verification(path, &covariance, &noise, &transform)?),
-            None => None,
-        },
+        verification: verify.as_ref().map(|verify| VerificationJson {
+            measured_field_model: field.as_ref().map(|_| "gp"),
+            ..verification(verify, &covariance, &noise, &transform)
+        }),
     };
     if args.json {
         print(&to_json(&report)?)
@@ -326,12 +369,11 @@ pub fn run(args: &UncertaintyArgs) -> Result<(), CliError> {
 /// weight pair; per-point covariances give no FLE for a new point, so their RMS
 /// is used).
 fn verification(
-    path: &std::path::Path,
+    input: &super::csv_input::PairsFile,
     covariance: &RegistrationCovariance,
     noise: &NoiseModel,
     transform: &framereg::core::Isometry3,
-) -> Result<VerificationJson, CliError> {
-    let input = super::csv_input::read_pairs(path, super::csv_input::DEFAULT_MAX_PAIRS)?;
+) -> VerificationJson {
     let field = covariance.rms_field();
     let fle = noise.fle();
     let points: Vec<VerificationPointJson> = input
@@ -348,11 +390,41 @@ fn verification(
     let rms = |f: &dyn Fn(&VerificationPointJson) -> f64| {
         (points.iter().map(|p| f(p) * f(p)).sum::<f64>() / n).sqrt()
     };
-    Ok(VerificationJson {
+    VerificationJson {
         measured_rms: rms(&|p| p.measured),
         predicted_rms: rms(&|p| p.predicted_rms),
         points,
-    })
+        measured_field_model: None,
+    }
+}
+
+/// The measured error field at the targets: framereg-fusion's Gaussian process
+/// (its default configuration: hyper-parameters by marginal likelihood) fitted
+/// on the verification points' errors `q − T̂ p` at `p` (source frame), its
+/// predictive mean and latent variance at each target. `None`, with a warning,
+/// when it cannot be fitted (fewer than two verification points, a singular
+/// system).
+fn measured_field(
+    verify: &super::csv_input::PairsFile,
+    transform: &framereg::core::Isometry3,
+    targets: &[Point3],
+) -> Option<Vec<(Vector3, f64)>> {
+    let inputs: Vec<Point3> = verify.pairs.iter().map(|pair| pair.source).collect();
+    let errors: Vec<Vector3> = verify
+        .pairs
+        .iter()
+        .map(|pair| pair.target - transform * pair.source)
+        .collect();
+    match GaussianProcess::fit(&inputs, &errors, &GpConfig::new()) {
+        Ok(process) => Some(process.predict_many_with_variance(targets)),
+        Err(error) => {
+            warn(&[format!(
+                "{}: no measured error field at the targets: {error}",
+                verify.file
+            )]);
+            None
+        }
+    }
 }
 
 /// Which sampling run: the Monte Carlo under a noise model, or the bootstrap
@@ -511,6 +583,10 @@ fn readable(
     if columns.bootstrap.is_some() {
         header.extend(["bootstrap rms", "bootstrap radius 95%"]);
     }
+    let measured = report.targets.iter().all(|t| t.measured_field.is_some());
+    if measured && !report.targets.is_empty() {
+        header.extend(["measured field", "field sigma"]);
+    }
     let mut table = Table::new(&header);
     for (k, (target, error)) in report.targets.iter().zip(columns.predicted).enumerate() {
         let name = names.map_or_else(|| k.to_string(), |n| n[k].clone());
@@ -529,9 +605,19 @@ fn readable(
             row.push(fixed(sampled[k].rms, 6));
             row.push(fixed(sampled[k].radius_95, 6));
         }
+        if let Some(field) = target.measured_field.as_ref().filter(|_| measured) {
+            row.push(fixed(field.norm, 6));
+            row.push(fixed(field.sigma, 6));
+        }
         table.row(row);
     }
     out.push_str(&format!("\npredicted error at the targets ({unit}):\n"));
+    if measured && !report.targets.is_empty() {
+        out.push_str(
+            "  (measured field: the verification points' error, interpolated by a Gaussian \
+             process; its sigma grows away from those points)\n",
+        );
+    }
     out.push_str(&table.render("  "));
     if let Some(verification) = &report.verification {
         out.push_str(&format!(
