@@ -6,7 +6,11 @@ use std::path::PathBuf;
 use clap::{Args, ValueEnum};
 use serde::Serialize;
 
-use framereg::core::{Isometry3, Point3, PointPair};
+use framereg::core::{Isometry3, Point3, PointPair, UnitQuaternion, Vector3};
+use framereg::sim::arm::SerialArm;
+use framereg::sim::cell::tool_down_at;
+use framereg::sim::ik::IkSolver;
+use framereg::sim::robots::{iiwa14, locked_joints, seed_towards, ur10e};
 use framereg::uncertainty::{
     ErrorMap, Grid, NoiseModel, Objective, RegionError, RegistrationCovariance, Search,
     choose_layout, heat_map_svg, paper_triangle, region_error,
@@ -15,14 +19,20 @@ use framereg::uncertainty::{
 use super::error::CliError;
 use super::output::{check_files, print, to_json, write_atomically};
 use super::report::{Table, fixed};
-use super::targets::read_targets;
+use super::targets::{Targets, read_targets};
 
 pub const LONG_ABOUT: &str = "\
 Choose where to put the k registration points so that the predicted error where \
 the robot works is small.
 
 C.csv lists the candidate locations (x,y,z and optionally name, in the world \
-frame, e.g. reachable seats on the table); R.csv the region where the robot will \
+frame, e.g. reachable seats on the table), or --candidates \
+grid:X0,Y0,Z0:X1,Y1,Z1:NX,NY,NZ builds a grid of NX x NY x NZ points over that \
+box (a count of 1 takes the box's lower bound on that axis). --reachable ROBOT \
+(ur10e or iiwa14, the digital twin's arms of framereg-sim) keeps only the \
+candidates that arm reaches with its tool pointing straight down (its nominal \
+inverse kinematics within the joint limits); the candidates are then in the \
+robot's base frame, in mm, and none reachable is an error. R.csv the region where the robot will \
 work (x,y,z, the same frame). With an isotropic FLE (the RMS 3-D error of one \
 measured point), every layout of k candidates is scored by its predicted TRE over \
 the region (Fitzpatrick, West & Maurer 1998): the RMS over the region's points \
@@ -40,10 +50,11 @@ const AFTER_HELP: &str = "\
 Examples:
   framereg advise --candidates seats.csv --region work.csv --k 3 --fle 0.5
   framereg advise --candidates seats.csv --region work.csv --k 4 --fle 0.5 --objective mean --map-svg map.svg --json
+  framereg advise --candidates grid:300,-600,0:900,600,0:7,13,1 --reachable ur10e --region work.csv --k 3 --fle 0.5
 
 JSON fields: objective, search (exhaustive or greedy-exchange), layouts_scored, \
 chosen [{index, name, point}], chosen_error {mean, worst}, naive [{layout, mean, \
-worst}].";
+worst}]; with --reachable also reachable {robot, candidates, reachable}.";
 
 /// What to minimise.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -54,13 +65,42 @@ pub enum ObjectiveArg {
     Mean,
 }
 
+/// The digital twin's arms whose reach can filter the candidates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum RobotArg {
+    /// Universal Robots UR10e (framereg-sim's published DH table).
+    Ur10e,
+    /// KUKA LBR iiwa 14 (joint 3 locked, as in framereg-sim).
+    Iiwa14,
+}
+
+impl RobotArg {
+    fn arm(self) -> SerialArm {
+        match self {
+            RobotArg::Ur10e => ur10e(),
+            RobotArg::Iiwa14 => iiwa14(),
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            RobotArg::Ur10e => "ur10e",
+            RobotArg::Iiwa14 => "iiwa14",
+        }
+    }
+}
+
 /// Arguments of `framereg advise`.
 #[derive(Debug, Args)]
 #[command(long_about = LONG_ABOUT, after_long_help = AFTER_HELP)]
 pub struct AdviseArgs {
-    /// Candidate locations (x,y,z[,name]).
-    #[arg(long, value_name = "C.csv")]
-    pub candidates: PathBuf,
+    /// Candidate locations: a file (x,y,z[,name]) or grid:X0,Y0,Z0:X1,Y1,Z1:NX,NY,NZ.
+    #[arg(long, value_name = "C.csv|grid:...")]
+    pub candidates: String,
+
+    /// Keep only the candidates this arm reaches tool-down (base frame, mm).
+    #[arg(long, value_enum, value_name = "ROBOT")]
+    pub reachable: Option<RobotArg>,
 
     /// Where the robot will work (x,y,z[,name]).
     #[arg(long, value_name = "R.csv")]
@@ -106,6 +146,15 @@ struct NaiveJson {
 }
 
 #[derive(Debug, Serialize)]
+struct ReachableJson {
+    robot: &'static str,
+    /// Candidates before the reach filter.
+    candidates: usize,
+    /// Those the arm reaches.
+    reachable: usize,
+}
+
+#[derive(Debug, Serialize)]
 struct AdviseJson<'a> {
     objective: &'static str,
     search: Search,
@@ -113,6 +162,8 @@ struct AdviseJson<'a> {
     chosen: Vec<ChosenJson<'a>>,
     chosen_error: RegionError,
     naive: Vec<NaiveJson>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    reachable: Option<ReachableJson>,
 }
 
 /// Grid points per axis of the error map (x and y; z gets fewer).
@@ -124,10 +175,12 @@ const MAP_POINTS: usize = 40;
 /// Bad input files, a bad k or FLE (usage errors), all candidates on a line, an
 /// unwritable map file.
 pub fn run(args: &AdviseArgs) -> Result<(), CliError> {
-    check_files(
-        &[("CANDIDATES", &args.candidates), ("REGION", &args.region)],
-        None,
-    )?;
+    let grid = args.candidates.strip_prefix("grid:");
+    let candidates_path = PathBuf::from(&args.candidates);
+    if grid.is_none() {
+        check_files(&[("CANDIDATES", &candidates_path)], None)?;
+    }
+    check_files(&[("REGION", &args.region)], None)?;
     if !(3..=10).contains(&args.k) {
         return Err(CliError::usage(format!(
             "--k {}: choose 3 to 10 points",
@@ -140,7 +193,33 @@ pub fn run(args: &AdviseArgs) -> Result<(), CliError> {
             args.fle
         )));
     }
-    let candidates = read_targets(&args.candidates)?;
+    let candidates = match grid {
+        Some(spec) => candidate_grid(spec)?,
+        None => read_targets(&candidates_path)?,
+    };
+    let (candidates, reachable) = match args.reachable {
+        Some(robot) => {
+            let before = candidates.points.len();
+            let kept = reachable_candidates(robot, candidates)?;
+            let count = kept.points.len();
+            (
+                kept,
+                Some(ReachableJson {
+                    robot: robot.name(),
+                    candidates: before,
+                    reachable: count,
+                }),
+            )
+        }
+        None => (candidates, None),
+    };
+    if candidates.points.len() < args.k {
+        return Err(CliError::Failed(format!(
+            "{} candidates for --k {}: not enough to choose from",
+            candidates.points.len(),
+            args.k
+        )));
+    }
     let region = read_targets(&args.region)?;
     let objective = match args.objective {
         ObjectiveArg::Worst => Objective::Worst,
@@ -190,11 +269,19 @@ pub fn run(args: &AdviseArgs) -> Result<(), CliError> {
             .collect(),
         chosen_error: placement.error,
         naive,
+        reachable,
     };
     if args.json {
         return print(&to_json(&report)?);
     }
-    let mut out = format!(
+    let mut out = String::new();
+    if let Some(reachable) = &report.reachable {
+        out.push_str(&format!(
+            "{} reaches {} of {} candidates tool-down\n",
+            reachable.robot, reachable.reachable, reachable.candidates
+        ));
+    }
+    out.push_str(&format!(
         "advice: {} of {} candidates for the {} predicted error over {} region points, FLE {}\n\
          ({} search, {} layouts scored)\n\nchosen points:\n",
         args.k,
@@ -207,7 +294,7 @@ pub fn run(args: &AdviseArgs) -> Result<(), CliError> {
             Search::GreedyExchange => "greedy plus exchange",
         },
         placement.layouts_scored
-    );
+    ));
     let mut table = Table::new(&["index", "name", "x", "y", "z"]);
     for chosen in &report.chosen {
         table.row(vec![
@@ -272,4 +359,135 @@ fn write_maps(args: &AdviseArgs, chosen: &[Point3], region: &[Point3]) -> Result
         write_atomically(path, svg.as_bytes())?;
     }
     Ok(())
+}
+
+/// The candidates of `grid:X0,Y0,Z0:X1,Y1,Z1:NX,NY,NZ` (after the prefix): the
+/// box's corners and the points per axis, named `gI_J_K` by their grid indices.
+///
+/// # Errors
+/// A usage error naming the part that is not three finite numbers, a count
+/// that is not 1 to 1000, a lower corner above the upper, or more than 10⁶
+/// points.
+fn candidate_grid(spec: &str) -> Result<Targets, CliError> {
+    let bad = |why: String| CliError::usage(format!("--candidates grid:{spec}: {why}"));
+    let parts: Vec<&str> = spec.split(':').collect();
+    let [low, high, counts] = parts.as_slice() else {
+        return Err(bad(format!(
+            "expected X0,Y0,Z0:X1,Y1,Z1:NX,NY,NZ (three parts), got {}",
+            parts.len()
+        )));
+    };
+    let triple = |name: &str, text: &str| -> Result<[f64; 3], CliError> {
+        let values: Vec<f64> = text
+            .split(',')
+            .map(|v| v.trim().parse::<f64>())
+            .collect::<Result<_, _>>()
+            .map_err(|_| bad(format!("the {name} `{text}` is not three numbers")))?;
+        match values.as_slice() {
+            [x, y, z] if values.iter().all(|v| v.is_finite()) => Ok([*x, *y, *z]),
+            _ => Err(bad(format!(
+                "the {name} `{text}` is not three finite numbers"
+            ))),
+        }
+    };
+    let (low, high) = (triple("lower corner", low)?, triple("upper corner", high)?);
+    let counts: Vec<usize> = counts
+        .split(',')
+        .map(|v| v.trim().parse::<usize>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| bad(format!("the counts `{counts}` are not three whole numbers")))?;
+    let [nx, ny, nz] = counts.as_slice() else {
+        return Err(bad(format!("the counts `{counts:?}` are not three")));
+    };
+    let counts = [*nx, *ny, *nz];
+    if counts.iter().any(|&n| !(1..=1000).contains(&n)) {
+        return Err(bad("each count must be 1 to 1000".to_string()));
+    }
+    if (0..3).any(|a| low[a] > high[a]) {
+        return Err(bad("the lower corner lies above the upper one".to_string()));
+    }
+    if counts.iter().product::<usize>() > 1_000_000 {
+        return Err(bad("more than 10^6 points".to_string()));
+    }
+    let coordinate = |axis: usize, i: usize| {
+        if counts[axis] == 1 {
+            low[axis]
+        } else {
+            low[axis] + (high[axis] - low[axis]) * i as f64 / (counts[axis] - 1) as f64
+        }
+    };
+    let mut points = Vec::new();
+    let mut names = Vec::new();
+    for i in 0..counts[0] {
+        for j in 0..counts[1] {
+            for k in 0..counts[2] {
+                points.push(Point3::new(
+                    coordinate(0, i),
+                    coordinate(1, j),
+                    coordinate(2, k),
+                ));
+                names.push(format!("g{i}_{j}_{k}"));
+            }
+        }
+    }
+    Ok(Targets {
+        points,
+        names: Some(names),
+    })
+}
+
+/// Whether `arm` reaches `point` (its base frame, mm) with the tool pointing
+/// straight down, turned about the vertical as its seed configuration for the
+/// point turns it (how framereg-sim's cells guide the tool into a seat): the
+/// nominal damped-least-squares inverse kinematics converges within the joint
+/// limits.
+fn reaches(arm: &SerialArm, point: &Point3) -> bool {
+    let seed = seed_towards(arm, point.x, point.y);
+    let Ok(seed_pose) = arm.forward(&seed) else {
+        return false;
+    };
+    let down = tool_down_at(point);
+    let heading = seed_pose.rotation * Vector3::x();
+    let yaw = heading.y.atan2(heading.x);
+    let rotation = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw) * down.rotation;
+    let pose = Isometry3::from_parts(down.translation, rotation);
+    IkSolver::new()
+        .solve(arm, &pose, &seed, &locked_joints(arm))
+        .is_ok()
+}
+
+/// The candidates `robot` reaches tool-down (see [`reaches`]), in their order.
+///
+/// # Errors
+/// [`CliError::Failed`] when it reaches none.
+fn reachable_candidates(robot: RobotArg, candidates: Targets) -> Result<Targets, CliError> {
+    let arm = robot.arm();
+    let keep: Vec<bool> = candidates
+        .points
+        .iter()
+        .map(|point| reaches(&arm, point))
+        .collect();
+    let count = keep.iter().filter(|&&k| k).count();
+    if count == 0 {
+        return Err(CliError::Failed(format!(
+            "{} reaches none of the {} candidates with the tool pointing down (the \
+             candidates are read in the robot's base frame, in mm)",
+            robot.name(),
+            candidates.points.len()
+        )));
+    }
+    let names = candidates.names.map(|names| {
+        names
+            .into_iter()
+            .zip(&keep)
+            .filter_map(|(name, &k)| k.then_some(name))
+            .collect()
+    });
+    let points = candidates
+        .points
+        .into_iter()
+        .zip(&keep)
+        .filter_map(|(point, &k)| k.then_some(point))
+        .collect();
+    Ok(Targets { points, names })
 }
