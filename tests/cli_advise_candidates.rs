@@ -43,7 +43,7 @@ fn a_grid_filtered_by_reach_gives_reachable_candidates_and_a_layout() {
     assert_eq!(reachable["robot"], "ur10e");
     assert_eq!(reachable["candidates"], 45);
     let kept = reachable["reachable"].as_u64().unwrap();
-    assert!(kept >= 3 && kept < 45, "{reachable}");
+    assert!((3..45).contains(&kept), "{reachable}");
     let chosen = value["chosen"].as_array().unwrap();
     assert_eq!(chosen.len(), 3);
     for point in chosen {
