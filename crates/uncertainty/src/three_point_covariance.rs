@@ -2,43 +2,7 @@
 //! Wyk's NIST construction), by its analytic Jacobian with respect to the six
 //! measured points.
 //!
-//! # The construction
-//! In each frame the three points `a₁, a₂, a₃` (p1, p2, p3 of the paper) give a
-//! frame `H = (R_O, a₁)` with `R_O = [x y z]`, `x = v₁/‖v₁‖`, `y = n/‖n‖`,
-//! `z = x × y`, `v₁ = a₂ − a₁`, `v₂ = a₃ − a₁`, `n = v₁ × v₂` (Eqs 1–7, see
-//! `framereg_estimators::three_point`). The registration is
-//! `T = H_N H_R⁻¹` (Eq. 11): `H_N` on the target points, `H_R` on the source ones.
-//!
-//! # Its Jacobian
-//! Perturb the points by `δaₖ`. The frame moves by a small left perturbation
-//! `η = [θ; τ]` in the points' own frame, `H' = Exp(η) H`, with `θ = α x + β y + γ z`:
-//!
-//! - `δx = θ × x = γ y − β z`, and `δx` is `v₁`'s change across itself over `‖v₁‖`:
-//!   `γ = y·δv₁/‖v₁‖`, `β = −z·δv₁/‖v₁‖`;
-//! - `δy = θ × y = α z − γ x`, and `δy` is `n`'s change across itself over `‖n‖`
-//!   with `δn = δv₁ × v₂ + v₁ × δv₂`, so `α = z·δn/‖n‖ = (δv₁·(v₂ × z) + δv₂·(z × v₁))/‖n‖`;
-//! - the origin `a₁` moves to `a₁ + θ × a₁ + τ`, so `τ = δa₁ + [a₁]× θ`.
-//!
-//! With `δv₁ = δa₂ − δa₁`, `δv₂ = δa₃ − δa₁`:
-//! `∂θ/∂a₂ = M₁ = x uᵀ + (z yᵀ − y zᵀ)/‖v₁‖` (`u = (v₂ × z)/‖n‖`),
-//! `∂θ/∂a₃ = M₂ = x wᵀ` (`w = (z × v₁)/‖n‖`), `∂θ/∂a₁ = −M₁ − M₂`.
-//!
-//! Then `T' = Exp(η_N) H_N H_R⁻¹ Exp(−η_R) = Exp(η_N) Exp(−Ad_T η_R) T`, so the
-//! registration's left perturbation in the target frame (the convention of
-//! [`RegistrationCovariance`]) is, to first order,
-//!
-//! ```text
-//! ξ = η_N − Ad_T η_R,   Ad_T = [[R, 0], [[t]× R, R]],
-//! Σ_ξ = Σₖ G_N,ₖ Σ_dst,ₖ G_N,ₖᵀ + Ad_T G_R,ₖ Σ_src,ₖ G_R,ₖᵀ Ad_Tᵀ
-//! ```
-//!
-//! with `G_·,ₖ = ∂η/∂aₖ` (6×3) and the per-point covariances of the three pairs
-//! used. This is the classic first-order (delta-method) propagation of
-//! covariance through a function, `Σ_out = J Σ_in Jᵀ` (e.g. JCGM 100:2008, the
-//! GUM, §5.1, in matrix form; Hartley & Zisserman, *Multiple View Geometry*, 2nd
-//! ed., §5.2.1); the Jacobian above is derived here from the construction. The
-//! pairs beyond the three do not enter the fit, so their noise does not enter
-//! its covariance.
+//! The derivation is on [`RegistrationCovariance::three_point`].
 
 use framereg_core::{Isometry3, Matrix3, Point3, PointPair, Vector3};
 use nalgebra::{Matrix6, Matrix6x3};
@@ -102,10 +66,47 @@ impl RegistrationCovariance {
     /// The first-order covariance of the paper's 3-point registration
     /// `target_from_source`, built on the pairs `triple` (`[p1, p2, p3]`, as
     /// `framereg_estimators::TripleChoice::select` chooses them) under `noise`
-    /// (see the [module docs](crate::three_point_covariance) for the Jacobian). The
-    /// linearisation is about the noise-free points `(pᵢ, T̂ pᵢ)`, as
+    /// (the Jacobian is derived below). The linearisation is about the noise-free points `(pᵢ, T̂ pᵢ)`, as
     /// [`MonteCarlo`](crate::MonteCarlo) draws. A pair's weight only scales an
     /// isotropic model's noise (`σ²/w`), as in the Monte Carlo.
+    ///
+    /// # The construction
+    /// In each frame the three points `a₁, a₂, a₃` (p1, p2, p3 of the paper) give a
+    /// frame `H = (R_O, a₁)` with `R_O = [x y z]`, `x = v₁/‖v₁‖`, `y = n/‖n‖`,
+    /// `z = x × y`, `v₁ = a₂ − a₁`, `v₂ = a₃ − a₁`, `n = v₁ × v₂` (Eqs 1–7, see
+    /// `framereg_estimators::three_point`). The registration is
+    /// `T = H_N H_R⁻¹` (Eq. 11): `H_N` on the target points, `H_R` on the source ones.
+    ///
+    /// # Its Jacobian
+    /// Perturb the points by `δaₖ`. The frame moves by a small left perturbation
+    /// `η = [θ; τ]` in the points' own frame, `H' = Exp(η) H`, with `θ = α x + β y + γ z`:
+    ///
+    /// - `δx = θ × x = γ y − β z`, and `δx` is `v₁`'s change across itself over `‖v₁‖`:
+    ///   `γ = y·δv₁/‖v₁‖`, `β = −z·δv₁/‖v₁‖`;
+    /// - `δy = θ × y = α z − γ x`, and `δy` is `n`'s change across itself over `‖n‖`
+    ///   with `δn = δv₁ × v₂ + v₁ × δv₂`, so `α = z·δn/‖n‖ = (δv₁·(v₂ × z) + δv₂·(z × v₁))/‖n‖`;
+    /// - the origin `a₁` moves to `a₁ + θ × a₁ + τ`, so `τ = δa₁ + [a₁]× θ`.
+    ///
+    /// With `δv₁ = δa₂ − δa₁`, `δv₂ = δa₃ − δa₁`:
+    /// `∂θ/∂a₂ = M₁ = x uᵀ + (z yᵀ − y zᵀ)/‖v₁‖` (`u = (v₂ × z)/‖n‖`),
+    /// `∂θ/∂a₃ = M₂ = x wᵀ` (`w = (z × v₁)/‖n‖`), `∂θ/∂a₁ = −M₁ − M₂`.
+    ///
+    /// Then `T' = Exp(η_N) H_N H_R⁻¹ Exp(−η_R) = Exp(η_N) Exp(−Ad_T η_R) T`, so the
+    /// registration's left perturbation in the target frame (the convention of
+    /// [`RegistrationCovariance`]) is, to first order,
+    ///
+    /// ```text
+    /// ξ = η_N − Ad_T η_R,   Ad_T = [[R, 0], [[t]× R, R]],
+    /// Σ_ξ = Σₖ G_N,ₖ Σ_dst,ₖ G_N,ₖᵀ + Ad_T G_R,ₖ Σ_src,ₖ G_R,ₖᵀ Ad_Tᵀ
+    /// ```
+    ///
+    /// with `G_·,ₖ = ∂η/∂aₖ` (6×3) and the per-point covariances of the three pairs
+    /// used. This is the classic first-order (delta-method) propagation of
+    /// covariance through a function, `Σ_out = J Σ_in Jᵀ` (e.g. JCGM 100:2008, the
+    /// GUM, §5.1, in matrix form; Hartley & Zisserman, *Multiple View Geometry*, 2nd
+    /// ed., §5.2.1); the Jacobian above is derived here from the construction. The
+    /// pairs beyond the three do not enter the fit, so their noise does not enter
+    /// its covariance.
     ///
     /// # Errors
     /// [`UncertaintyError::NoiseLength`] when the per-point covariances are not one
@@ -125,7 +126,9 @@ impl RegistrationCovariance {
     /// let at_p1 = covariance.target_error(&Point3::origin())?;
     /// assert!((at_p1.rms - 0.5).abs() < 1e-12);
     /// // Far from the triangle the error grows.
-    /// assert!(covariance.target_rms(&Point3::new(100.0, 100.0, 600.0)) > 2.0);
+    /// let middle = covariance.target_rms(&Point3::new(100.0, 100.0, 0.0));
+    /// let far = covariance.target_rms(&Point3::new(100.0, 100.0, 600.0));
+    /// assert!(far > 2.0 * middle);
     /// # Ok::<(), framereg_uncertainty::UncertaintyError>(())
     /// ```
     pub fn three_point(
