@@ -172,3 +172,55 @@ fn leave_one_out_needs_redundancy() {
     let error = leave_one_out(&Kabsch::new(), &pairs, None, &transform, None, 1.5).unwrap_err();
     assert!(matches!(error, UncertaintyError::InvalidProbability { .. }));
 }
+
+#[test]
+fn the_progress_counter_ends_at_the_number_of_trials_on_any_thread_count() {
+    // Workers add their finished trials in batches: every one is counted by
+    // the time the run returns, whatever the split.
+    let mut rng = rng(6);
+    let points = layout(&mut rng, 8, [0.0, 0.0, 0.0], [300.0, 300.0, 100.0]);
+    let transform = cell_transform();
+    let pairs = exact_pairs(&points, &transform);
+    let noise = NoiseModel::from_fle(0.3).unwrap();
+    let targets = [Point3::new(100.0, 0.0, 50.0)];
+    for threads in [1, 3] {
+        for trials in [1, 1023, 1024, 2500] {
+            let (monte_carlo, resampled) = in_pool(threads, || {
+                let counted = std::sync::atomic::AtomicUsize::new(0);
+                MonteCarlo::new(trials)
+                    .run(
+                        &Kabsch::new(),
+                        &pairs,
+                        None,
+                        &transform,
+                        &noise,
+                        &targets,
+                        Some(&counted),
+                    )
+                    .unwrap();
+                let monte_carlo = counted.load(std::sync::atomic::Ordering::Relaxed);
+                let counted = std::sync::atomic::AtomicUsize::new(0);
+                bootstrap(
+                    &Kabsch::new(),
+                    &pairs,
+                    None,
+                    &transform,
+                    &targets,
+                    trials,
+                    1,
+                    Some(&counted),
+                )
+                .unwrap();
+                (
+                    monte_carlo,
+                    counted.load(std::sync::atomic::Ordering::Relaxed),
+                )
+            });
+            assert_eq!(
+                (monte_carlo, resampled),
+                (trials, trials),
+                "{threads} threads"
+            );
+        }
+    }
+}
