@@ -251,11 +251,139 @@ fn one_huge_weight_among_ones_is_not_blamed_on_the_spread() {
             );
             continue;
         }
-        if !estimator.unit_free() {
-            // IRLS runs its own shape checks on its weights (robust/common.rs):
-            // it still calls this set coincident (RELIABILITY.md, limits left).
-            continue;
+        for factor in [1e-100, 1.0, 1e100] {
+            for heavy in [0, 2, 5] {
+                let mut weights = [1.0; 6];
+                weights[heavy] = 1e300;
+                let registration = weighted(factor, &weights, estimator.as_ref());
+                assert_exact(&registration, factor, estimator.name());
+            }
         }
+    }
+}
+
+/// The robust methods with a length parameter (a threshold, a noise bound, a
+/// fixed scale), given or taken from the data, whose minimal-sample checks take
+/// fourth powers of the coordinates.
+fn length_scaled_methods() -> Vec<Box<dyn Estimator>> {
+    ["ransac", "gnc", "irls"]
+        .iter()
+        .map(|name| create(name, &[]).unwrap())
+        .collect()
+}
+
+/// RANSAC found no consensus on exact data at spreads of 0.15 and 1e-50, and
+/// GNC (and RANSAC) called every minimal sample flat at spreads of 1e100 and
+/// beyond (the fourth powers of the shape test overflowed): they now run in
+/// scaled lengths and recover noiseless data over the whole range, through
+/// `estimate` and through the cheap `fit`.
+#[test]
+fn robust_methods_recover_noiseless_data_over_the_whole_range() {
+    // 5.5e-4: a spread of 0.15 (the largest coordinate difference).
+    let factors = FACTORS.iter().copied().chain([5.5e-4]);
+    for factor in factors {
+        let pairs = pairs(factor);
+        for estimator in length_scaled_methods() {
+            let name = estimator.name();
+            let registration = estimator
+                .estimate(&Problem::new(&pairs))
+                .unwrap_or_else(|e| panic!("{name} at {factor:e}: {e}"));
+            assert_exact(&registration, factor, name);
+            assert_eq!(
+                registration
+                    .inliers
+                    .as_ref()
+                    .map(|m| m.iter().filter(|&&i| i).count()),
+                Some(6),
+                "{name} at {factor:e}"
+            );
+            let threshold = registration.extra()["threshold"];
+            assert!(
+                threshold > 0.0 && threshold < factor,
+                "{name} at {factor:e}: threshold {threshold:e} is not in the data's unit"
+            );
+            let fit = estimator.fit(&Problem::new(&pairs)).unwrap();
+            let rotation = fit.target_from_source.rotation;
+            assert!(
+                rotation.angle_to(&truth(factor).rotation) < 1e-12,
+                "{name} {factor:e}"
+            );
+            let t = fit.target_from_source.translation.vector;
+            let expected = truth(factor).translation.vector;
+            assert!(
+                (t - expected).norm() / expected.norm() < 1e-12,
+                "{name} {factor:e}"
+            );
+        }
+    }
+}
+
+/// A threshold, noise bound or fixed scale given in the data's unit is scaled
+/// with the coordinates: at 1e-100 and 1e100 a bound of 1e-3 of the spread
+/// keeps every pair and is reported as given.
+#[test]
+fn a_given_length_parameter_is_scaled_with_the_data() {
+    for factor in [1e-100, 1e-50, 1.0, 1e50, 1e100] {
+        let pairs = pairs(factor);
+        let bound = 0.1 * factor;
+        for (name, key) in [
+            ("ransac", "threshold"),
+            ("gnc", "noise-bound"),
+            ("irls", "scale"),
+        ] {
+            let params = [(key.to_string(), bound.to_string())];
+            let estimator = create(name, &params).unwrap();
+            let registration = estimator
+                .estimate(&Problem::new(&pairs))
+                .unwrap_or_else(|e| panic!("{name} at {factor:e}: {e}"));
+            assert_exact(&registration, factor, name);
+            let reported = if name == "irls" {
+                registration.extra()["scale"]
+            } else {
+                registration.extra()["threshold"]
+            };
+            assert_eq!(reported, bound, "{name} at {factor:e}");
+        }
+    }
+}
+
+/// IRLS and GNC report their own weights (in [0, 1]); weights of 1e300 on
+/// every pair used to come back multiplied by the power of two they were
+/// scaled by. GNC keeps every pair of exact data at weight 1; IRLS's kernel
+/// weights of residuals at rounding level lie in (0, 1].
+#[test]
+fn robust_weights_stay_in_zero_to_one_whatever_the_weight_scale() {
+    for factor in [1e-100, 1.0, 1e100] {
+        let pairs = pairs(factor);
+        for name in ["gnc", "irls"] {
+            let estimator = create(name, &[]).unwrap();
+            for weight in [1e-300, 1e300] {
+                let weights = [weight; 6];
+                let problem = Problem::new(&pairs).with_weights(&weights);
+                let registration = estimator.estimate(&problem).unwrap();
+                assert_exact(&registration, factor, name);
+                let fit = estimator.fit(&problem).unwrap();
+                for reported in [registration.weights.unwrap(), fit.weights.unwrap()] {
+                    let expected = |w: f64| match name {
+                        "gnc" => (w - 1.0).abs() < 1e-9,
+                        _ => w > 0.0 && w <= 1.0,
+                    };
+                    assert!(
+                        reported.iter().all(|&w| expected(w)),
+                        "{name} at {factor:e} with {weight:e}: {reported:?}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// One weight of 1e300 among ones made RANSAC and IRLS call the others' points
+/// coincident (their own shape checks judged the raw weights), and at spreads of
+/// 1e±100 RANSAC and GNC called every sample flat: exact now.
+#[test]
+fn one_huge_weight_among_ones_is_exact_for_the_robust_methods() {
+    for estimator in length_scaled_methods() {
         for factor in [1e-100, 1.0, 1e100] {
             for heavy in [0, 2, 5] {
                 let mut weights = [1.0; 6];

@@ -1,8 +1,13 @@
 //! Pieces every robust method shares: parameter checks, subsets by mask, the motion
-//! between two estimates, and the prepared pairs of the reweighting methods.
+//! between two estimates, the prepared pairs of the reweighting methods, and the
+//! fit in scaled lengths with its figures brought back.
 
 use framereg_core::geometry::coordinate_median;
-use framereg_core::{Isometry3, Matrix3, Point3, PointPair, RegistrationError, Vector3};
+use framereg_core::scaling::{ProblemScale, ScaledProblem, shape_weights, with_other_weights};
+use framereg_core::{
+    Diagnostics, Fit, Isometry3, Matrix3, MethodReport, PairMoments, Point3, PointPair,
+    PointSetGeometry, PrefitPolicy, Problem, Registration, RegistrationError, Vector3, Warning,
+};
 
 use crate::kabsch::{RigidFit, fit_cross_moments};
 use crate::parallel::CrossMoments;
@@ -87,6 +92,150 @@ pub(crate) fn motion(a: &Isometry3, b: &Isometry3, anchor: &Point3, spread: f64)
     let angle = a.rotation.angle_to(&b.rotation);
     let displacement = (a * anchor - b * anchor).norm();
     angle + displacement / spread
+}
+
+/// The figures of the robust methods' reports (`IterationReport::extra`) that
+/// are lengths (power 1) or squared lengths (power 2, the MSAC cost), so that a
+/// fit in scaled lengths reports them in the caller's unit.
+const LENGTH_FIGURES: [(&str, i32); 5] = [
+    ("threshold", 1),
+    ("robust_scale", 1),
+    ("noise_bound", 1),
+    ("scale", 1),
+    ("msac_cost", 2),
+];
+
+/// A robust method's fit in scaled lengths (issue 17, [`framereg_core::scaling`]):
+/// `fit` runs on `problem` itself when its spreads and weights are comfortable,
+/// otherwise on its copy multiplied by powers of two (coordinates by `L`, which
+/// brings the larger spread near 1, and weights by `W`), and gets `L` to scale
+/// its own parameters in length units (a given threshold or noise bound) the
+/// same way. Multiplying by a power of two is exact, and so is the way back:
+/// the translation, the weights, the length figures of the report
+/// ([`LENGTH_FIGURES`]), the threshold warnings and the threshold of
+/// [`RegistrationError::NoScoredHypothesis`] come back in the caller's unit.
+/// The fit's weights are divided by `W` unless `unitless_weights` (a method
+/// reporting its own weights in `[0, 1]`, which do not scale).
+///
+/// Without it the minimal-sample checks, which take fourth powers of the
+/// coordinates (`is_flat`), overflowed beyond spreads of about 1e75 and
+/// underflowed below 1e-75: RANSAC and GNC called every sample flat.
+///
+/// # Errors
+/// Those of `fit`, [`Problem::validate`] and [`ProblemScale::check_range`]
+/// (a spread outside the supported range).
+pub(crate) fn fit_in_scaled_lengths(
+    problem: &Problem<'_>,
+    min_pairs: usize,
+    unitless_weights: bool,
+    fit: impl FnOnce(&Problem<'_>, f64) -> Result<Fit, RegistrationError>,
+) -> Result<Fit, RegistrationError> {
+    let scale = ProblemScale::of(problem, true);
+    if scale.comfortable {
+        return fit(problem, 1.0);
+    }
+    problem.validate(min_pairs)?;
+    scale.check_range()?;
+    if scale.is_identity() {
+        return fit(problem, 1.0);
+    }
+    let scaled = ScaledProblem::new(problem, scale);
+    let length = scale.length;
+    let fitted = fit(&scaled.problem(problem), length).map_err(|error| match error {
+        RegistrationError::NoScoredHypothesis {
+            hypotheses,
+            degenerate,
+            inconsistent,
+            solver_failed,
+            shape_tolerance,
+            threshold,
+        } => RegistrationError::NoScoredHypothesis {
+            hypotheses,
+            degenerate,
+            inconsistent,
+            solver_failed,
+            shape_tolerance,
+            threshold: threshold / length,
+        },
+        other => scale.restore_error(other),
+    })?;
+    let own_weights = if unitless_weights {
+        fitted.weights.clone()
+    } else {
+        None
+    };
+    let mut fitted = scale.restore_fit(fitted);
+    if own_weights.is_some() {
+        fitted.weights = own_weights;
+    }
+    if let MethodReport::Iterative(report) = &mut fitted.report {
+        for (key, power) in LENGTH_FIGURES {
+            if let Some(value) = report.extra.get_mut(key) {
+                *value /= length.powi(power);
+            }
+        }
+    }
+    for warning in &mut fitted.warnings {
+        if let Warning::ThresholdNearSpread { value, spread, .. } = warning {
+            *value /= length;
+            *spread /= length;
+        }
+    }
+    Ok(fitted)
+}
+
+/// `estimated` ([`estimate_by_fit`](framereg_core::estimate_by_fit) of
+/// `problem`) with the weights of a method that reports its own weights in
+/// `[0, 1]` (IRLS's kernel weights, GNC's weights) put back as the method
+/// computed them: the estimate ran on weights multiplied by a power of two `W`
+/// when they were far from 1, and brought every weight back by dividing by `W`,
+/// which is right for the problem's weights and wrong for these.
+pub(crate) fn with_unitless_weights(
+    problem: &Problem<'_>,
+    estimated: Result<Registration, RegistrationError>,
+) -> Result<Registration, RegistrationError> {
+    let scale = ProblemScale::of(problem, false);
+    if scale.comfortable || scale.weight == 1.0 {
+        return estimated;
+    }
+    let undo = |mut registration: Registration| {
+        if let Some(weights) = registration.weights.as_mut() {
+            weights.iter_mut().for_each(|w| *w *= scale.weight);
+        }
+        registration
+    };
+    match estimated {
+        Ok(registration) => Ok(undo(registration)),
+        Err(RegistrationError::NotConverged { iterations, best }) => {
+            Err(RegistrationError::NotConverged {
+                iterations,
+                best: Box::new(undo(*best)),
+            })
+        }
+        Err(other) => Err(other),
+    }
+}
+
+/// The pre-fit geometry of both frames ([`Diagnostics::geometries_as`]) judged
+/// with the weights floored as the pre-fit checks floor them
+/// ([`shape_weights`]): one weight of 1e300 among ones says how far to trust
+/// that pair, not that the other points coincide.
+///
+/// # Errors
+/// Those of [`Diagnostics::geometries_as`] (coincident or collinear points).
+pub(crate) fn geometries_judged(
+    problem: &Problem<'_>,
+    moments: &PairMoments,
+    policy: PrefitPolicy,
+) -> Result<(PointSetGeometry, PointSetGeometry), RegistrationError> {
+    match problem.weights().and_then(shape_weights) {
+        None => Diagnostics::geometries_as(problem, moments, policy),
+        Some(floored) => {
+            let judged = with_other_weights(problem, &floored);
+            let floored_moments = PairMoments::accumulate(judged.pairs(), judged.weights());
+            Diagnostics::geometries_as(&judged, &floored_moments, policy)
+        }
+    }
 }
 
 /// The robust per-axis scale of the pairs in `mask` under `model`: their median

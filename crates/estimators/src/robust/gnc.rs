@@ -51,8 +51,8 @@
 //! result's `weights` are the final GNC weights.
 
 use framereg_core::{
-    Estimator, Fit, IterationReport, MethodReport, PrefitPolicy, Problem, RegistrationError,
-    Termination,
+    Estimator, Fit, IterationReport, MethodReport, PrefitPolicy, Problem, Registration,
+    RegistrationError, Termination, estimate_by_fit,
 };
 use std::sync::Arc;
 
@@ -60,7 +60,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::solver::{PreparedPairs, WeightedSolver};
 
-use super::common::{base_weight, inlier_scale, require_at_least, require_positive, require_rigid};
+use super::common::{
+    base_weight, fit_in_scaled_lengths, inlier_scale, require_at_least, require_positive,
+    require_rigid, with_unitless_weights,
+};
 use super::contradiction::{contradiction, threshold_near_spread};
 use super::prune::{CliquePruning, Prune, fit_pruned};
 use super::scale::{data_scale, source_rms_spread};
@@ -416,6 +419,33 @@ impl Estimator for Gnc {
                 unpruned.fit(pruned)
             });
         }
+        // Scaled lengths (common::fit_in_scaled_lengths): a given noise bound is
+        // scaled with the coordinates.
+        // Its weights are the GNC weights, in [0, 1].
+        fit_in_scaled_lengths(problem, self.min_pairs(), true, |scaled, length| {
+            if length == 1.0 {
+                return self.fit_as_given(scaled);
+            }
+            let params = GncParams {
+                noise_bound: self.params.noise_bound.map(|bound| bound * length),
+                ..self.params
+            };
+            Self {
+                params,
+                ..self.clone()
+            }
+            .fit_as_given(scaled)
+        })
+    }
+
+    fn estimate(&self, problem: &Problem<'_>) -> Result<Registration, RegistrationError> {
+        with_unitless_weights(problem, estimate_by_fit(self, problem))
+    }
+}
+
+impl Gnc {
+    /// [`Estimator::fit`] on the problem as given (no pruning, no scaling).
+    fn fit_as_given(&self, problem: &Problem<'_>) -> Result<Fit, RegistrationError> {
         let params = &self.params;
         problem.validate(self.min_pairs())?;
         let pairs = problem.pairs();

@@ -51,8 +51,8 @@
 //! threshold is a tenth of the points' spread or more.
 
 use framereg_core::{
-    Diagnostics, Estimator, Fit, Isometry3, IterationReport, MethodReport, PointPair, PrefitPolicy,
-    Problem, RegistrationError, Termination,
+    Estimator, Fit, Isometry3, IterationReport, MethodReport, PointPair, PrefitPolicy, Problem,
+    Registration, RegistrationError, Termination, estimate_by_fit,
 };
 use std::sync::Arc;
 
@@ -60,7 +60,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::solver::{PreparedPairs, WeightedSolver};
 
-use super::common::{base_weight, motion, require_at_least, require_positive, require_rigid};
+use super::common::{
+    base_weight, fit_in_scaled_lengths, geometries_judged, motion, require_at_least,
+    require_positive, require_rigid, with_unitless_weights,
+};
 use super::contradiction::{contradiction, threshold_near_spread};
 use super::kernels::Kernel;
 use super::prune::{CliquePruning, Prune, fit_pruned};
@@ -68,6 +71,10 @@ use super::scale::THRESHOLD_PER_SIGMA;
 use super::scoring::CompactModel;
 use crate::kabsch::fit_moments;
 use crate::parallel::{Parallelism, accumulate_moments_with};
+
+/// The weights IRLS reports are its kernel's, in `[0, 1]`: they do not scale
+/// with the problem's weights.
+const UNITLESS: bool = true;
 
 /// The registry name of [`Irls`].
 pub const NAME: &str = "irls";
@@ -466,6 +473,35 @@ impl Estimator for Irls {
                 unpruned.fit(pruned)
             });
         }
+        // Scaled lengths (common::fit_in_scaled_lengths): a fixed scale is
+        // scaled with the coordinates.
+        fit_in_scaled_lengths(problem, self.min_pairs(), UNITLESS, |scaled, length| {
+            if length == 1.0 {
+                return self.fit_as_given(scaled);
+            }
+            let scale = match self.params.scale {
+                Scale::Fixed(scale) => Scale::Fixed(scale * length),
+                Scale::Mad => Scale::Mad,
+            };
+            Self {
+                params: IrlsParams {
+                    scale,
+                    ..self.params
+                },
+                ..self.clone()
+            }
+            .fit_as_given(scaled)
+        })
+    }
+
+    fn estimate(&self, problem: &Problem<'_>) -> Result<Registration, RegistrationError> {
+        with_unitless_weights(problem, estimate_by_fit(self, problem))
+    }
+}
+
+impl Irls {
+    /// [`Estimator::fit`] on the problem as given (no pruning, no scaling).
+    fn fit_as_given(&self, problem: &Problem<'_>) -> Result<Fit, RegistrationError> {
         let params = &self.params;
         problem.validate(self.min_pairs())?;
         let pairs = problem.pairs();
@@ -474,7 +510,9 @@ impl Estimator for Irls {
         // The source's spread and centroid, without any blunders that the robust
         // prefit goes past (a source typed as 1e9 would make the motion test
         // 1e5 times too lenient).
-        let (source, _) = Diagnostics::geometries_as(problem, &moments, PrefitPolicy::Robust)?;
+        // (Judged with floored weights: one weight of 1e300 among ones does not
+        // make the other points coincident.)
+        let (source, _) = geometries_judged(problem, &moments, PrefitPolicy::Robust)?;
         let spread = source.rms_spread;
         let anchor = source.centroid;
         let floor = spread * f64::EPSILON;

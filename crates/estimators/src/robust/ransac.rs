@@ -67,8 +67,8 @@
 use std::sync::Arc;
 
 use framereg_core::{
-    Diagnostics, Estimator, Fit, Isometry3, IterationReport, MethodReport, PairMoments, PointPair,
-    PrefitPolicy, Problem, RegistrationError, Termination,
+    Estimator, Fit, Isometry3, IterationReport, MethodReport, PairMoments, PointPair, PrefitPolicy,
+    Problem, RegistrationError, Termination,
 };
 
 use super::contradiction::{contradiction, threshold_near_spread};
@@ -80,7 +80,8 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::common::{
-    base_weight, inlier_scale, require_at_least, require_positive, require_rigid, subset,
+    base_weight, fit_in_scaled_lengths, geometries_judged, inlier_scale, require_at_least,
+    require_positive, require_rigid, subset,
 };
 use super::prune::{CliquePruning, Prune, fit_pruned};
 use super::sampler::{Xoshiro256StarStar, sample_triple, triple_from_rank, triples};
@@ -745,8 +746,10 @@ impl Ransac {
             let refit_problem = problem.with_pairs(&chosen, chosen_weights.as_deref());
             // The inliers alone may be coincident or collinear although the whole
             // set is not: that is an error, not a fit.
+            // Judged with floored weights: one huge weight among the inliers does
+            // not make the others' points coincident.
             let moments = PairMoments::accumulate(&chosen, chosen_weights.as_deref());
-            Diagnostics::geometries_as(&refit_problem, &moments, PrefitPolicy::Strict)?;
+            geometries_judged(&refit_problem, &moments, PrefitPolicy::Strict)?;
             let fitted = self
                 .refit
                 .solve_weighted(&chosen, chosen_weights.as_deref())
@@ -838,6 +841,29 @@ impl Estimator for Ransac {
                 |pruned| unpruned.fit(pruned),
             );
         }
+        // Scaled lengths (common::fit_in_scaled_lengths): a given threshold is
+        // scaled with the coordinates.
+        // Its weights are the problem's, masked: they scale with them.
+        fit_in_scaled_lengths(problem, self.min_pairs(), false, |scaled, length| {
+            if length == 1.0 {
+                return self.fit_as_given(scaled);
+            }
+            let params = RansacParams {
+                threshold: self.params.threshold.map(|threshold| threshold * length),
+                ..self.params.clone()
+            };
+            Self {
+                params,
+                ..self.clone()
+            }
+            .fit_as_given(scaled)
+        })
+    }
+}
+
+impl Ransac {
+    /// [`Estimator::fit`] on the problem as given (no pruning, no scaling).
+    fn fit_as_given(&self, problem: &Problem<'_>) -> Result<Fit, RegistrationError> {
         let params = &self.params;
         problem.validate(self.min_pairs())?;
         let pairs = problem.pairs();
