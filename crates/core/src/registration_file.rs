@@ -35,10 +35,15 @@
 //!   target frame, `T = Exp(ξ) · T̄` (framereg-fusion's convention), as six rows of
 //!   six numbers. It must be symmetric (to [`COVARIANCE_SYMMETRY_TOLERANCE`]
 //!   relative to its largest entry) with non-negative variances.
-//! - Any other field is the writer's report ([`RegistrationFile::report`]):
-//!   `register` writes `n_pairs`, `rms`, `max_residual`, `residuals`, `inliers`,
-//!   `weights` and `diagnostics`; `average` writes `n_inputs`, `inputs`,
-//!   `iterations`, `spread`, …. A reader keeps them and needs none of them.
+//! - The writer's report ([`RegistrationFile::report`]), the fields of
+//!   [`REPORT_FIELDS`]: `register` writes `n_pairs`, `rms`, `max_residual`,
+//!   `residual_stats`, `residuals`, `names`, `inliers`, `weights` and
+//!   `diagnostics`; `average` writes `n_inputs`, `inputs`, `weights`,
+//!   `iterations`, `spread`, `element_wise`, `extra` and `diagnostics`. A reader
+//!   keeps them and needs none of them; what they hold is not checked.
+//! - Any other top-level field is refused
+//!   ([`RegistrationFileError::UnknownField`], with its line and column): a
+//!   misspelt `covariance` or `scale` would otherwise be dropped in silence.
 //!
 //! Numbers are written in the shortest form that parses back to the same `f64`
 //! (the workspace builds serde_json with `float_roundtrip`), so writing and
@@ -69,8 +74,10 @@
 //!   (it may mean something this build does not know) and another `schema` with
 //!   [`RegistrationFileError::WrongSchema`].
 //!
-//! A new optional field does not change the version (readers keep unknown fields
-//! in the report); a change to the meaning or layout of an existing field does.
+//! A new optional field does not change the version, but older readers refuse
+//! it as unknown, so a writer adds one only with the readers (here,
+//! [`REPORT_FIELDS`]); a change to the meaning or layout of an existing field
+//! changes the version.
 //!
 //! # Example
 //! ```
@@ -125,6 +132,33 @@ const RESERVED_FIELDS: [&str; 7] = [
     "covariance",
 ];
 
+/// The report fields framereg's writers put beside the map (`register`,
+/// `average`; see the [module docs](self)). Every version-0 file that
+/// `framereg register -o` and `average -o` wrote holds only these and the
+/// schema's fields.
+pub const REPORT_FIELDS: [&str; 15] = [
+    "n_pairs",
+    "rms",
+    "max_residual",
+    "residual_stats",
+    "residuals",
+    "names",
+    "inliers",
+    "weights",
+    "diagnostics",
+    "n_inputs",
+    "inputs",
+    "iterations",
+    "spread",
+    "element_wise",
+    "extra",
+];
+
+/// Whether `key` may stand at the top level of a registration file.
+fn is_known_field(key: &str) -> bool {
+    RESERVED_FIELDS.contains(&key) || REPORT_FIELDS.contains(&key)
+}
+
 /// What is wrong with a registration file, or with a registration that cannot be
 /// written as one.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -158,6 +192,23 @@ pub enum RegistrationFileError {
         found: u64,
         /// The newest version this build reads ([`VERSION`]).
         supported: u32,
+    },
+    /// A top-level field that neither the schema nor framereg's writers define
+    /// ([`REPORT_FIELDS`]), e.g. a misspelt `covariance`.
+    #[error(
+        "{}unknown field {}: a registration file holds {}, and the report fields {}",
+        position(*line, *column),
+        crate::quote::field(key),
+        RESERVED_FIELDS.join(", "),
+        REPORT_FIELDS.join(", ")
+    )]
+    UnknownField {
+        /// The field's name.
+        key: String,
+        /// Line of the field, from 1 (0: unknown, e.g. a file built in memory).
+        line: usize,
+        /// Column just after the field's name, from 1 (0: unknown).
+        column: usize,
     },
     /// `target_from_source.rotation` is not a proper rotation matrix.
     #[error(
@@ -541,7 +592,9 @@ impl RegistrationFile {
     ///
     /// # Errors
     /// [`RegistrationFileError::InvalidReport`] when `report` is not an object or
-    /// one of its fields is a field of the schema (`scale`, `unit`, …).
+    /// one of its fields is a field of the schema (`scale`, `unit`, …);
+    /// [`RegistrationFileError::UnknownField`] for a field that is not one of
+    /// [`REPORT_FIELDS`] (readers would refuse the file).
     ///
     /// ```
     /// use framereg_core::{Isometry3, RegistrationFile};
@@ -569,6 +622,13 @@ impl RegistrationFile {
                     reason: format!("has a field {key:?}, which the schema defines"),
                 });
             }
+            if !REPORT_FIELDS.contains(&key.as_str()) {
+                return Err(RegistrationFileError::UnknownField {
+                    key,
+                    line: 0,
+                    column: 0,
+                });
+            }
             self.report.insert(key, value);
         }
         Ok(self)
@@ -585,10 +645,18 @@ impl RegistrationFile {
     /// [`UnsupportedVersion`](RegistrationFileError::UnsupportedVersion),
     /// [`NotARotation`](RegistrationFileError::NotARotation),
     /// [`InvalidScale`](RegistrationFileError::InvalidScale),
-    /// [`InvalidCovariance`](RegistrationFileError::InvalidCovariance).
+    /// [`InvalidCovariance`](RegistrationFileError::InvalidCovariance),
+    /// [`UnknownField`](RegistrationFileError::UnknownField) (with its line and
+    /// column).
     ///
     /// ```
     /// use framereg_core::{RegistrationFile, RegistrationFileError};
+    /// let misspelt = "{\n  \"target_from_source\": {\"rotation\": [[1,0,0],[0,1,0],[0,0,1]], \
+    ///                 \"translation\": [0,0,0]},\n  \"covariances\": null\n}";
+    /// assert!(matches!(
+    ///     RegistrationFile::from_json(misspelt),
+    ///     Err(RegistrationFileError::UnknownField { ref key, line: 3, .. }) if key == "covariances"
+    /// ));
     /// let newer = r#"{"schema": "framereg-registration", "version": 7}"#;
     /// assert!(matches!(
     ///     RegistrationFile::from_json(newer),
@@ -600,7 +668,17 @@ impl RegistrationFile {
     /// ```
     pub fn from_json(text: &str) -> Result<Self, RegistrationFileError> {
         match serde_json::from_str::<FileFields>(text) {
-            Ok(fields) => Self::try_from(fields),
+            Ok(fields) => {
+                Header {
+                    schema: fields.schema.clone().map(serde_json::Value::String),
+                    version: fields.version.map(serde_json::Value::from),
+                }
+                .check()?;
+                if let Some(key) = fields.report.keys().find(|key| !is_known_field(key)) {
+                    return Err(unknown_field_at(text, key));
+                }
+                Self::try_from(fields)
+            }
             Err(error) if error.is_data() => {
                 if let Ok(header) = serde_json::from_str::<Header>(text) {
                     header.check()?;
@@ -663,7 +741,61 @@ impl RegistrationFile {
                 reason: format!("has a field {key:?}, which the schema defines"),
             });
         }
+        if let Some(key) = self.report.keys().find(|key| !is_known_field(key)) {
+            return Err(RegistrationFileError::UnknownField {
+                key: key.clone(),
+                line: 0,
+                column: 0,
+            });
+        }
         Ok(())
+    }
+}
+
+/// [`RegistrationFileError::UnknownField`] for `key`, at the line and column
+/// where the top level of `text` names it: a second pass over the top-level
+/// keys ([`KnownKeys`]) stops there, and serde_json knows the position.
+fn unknown_field_at(text: &str, key: &str) -> RegistrationFileError {
+    let (line, column) = match serde_json::from_str::<KnownKeys>(text) {
+        Err(error) => (error.line(), error.column()),
+        Ok(KnownKeys) => (0, 0),
+    };
+    RegistrationFileError::UnknownField {
+        key: key.to_string(),
+        line,
+        column,
+    }
+}
+
+/// The top-level keys of a file, read past their values ([`IgnoredAny`](serde::de::IgnoredAny))
+/// until the first one that is not [`is_known_field`], where it stops with an
+/// error: serde_json then gives the position just after that key.
+struct KnownKeys;
+
+impl<'de> Deserialize<'de> for KnownKeys {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Keys;
+        impl<'de> serde::de::Visitor<'de> for Keys {
+            type Value = KnownKeys;
+
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("a registration file (a JSON object)")
+            }
+
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> Result<KnownKeys, A::Error> {
+                while let Some(key) = map.next_key::<String>()? {
+                    if !is_known_field(&key) {
+                        return Err(serde::de::Error::custom("unknown field"));
+                    }
+                    map.next_value::<serde::de::IgnoredAny>()?;
+                }
+                Ok(KnownKeys)
+            }
+        }
+        deserializer.deserialize_map(Keys)
     }
 }
 
@@ -917,6 +1049,76 @@ mod tests {
         assert!(matches!(
             file.with_report(&[1.0, 2.0]),
             Err(RegistrationFileError::InvalidReport { .. })
+        ));
+    }
+
+    /// Issue 17: a misspelt or foreign top-level key was kept in the report in
+    /// silence (a `covariances` left the file without its covariance).
+    #[test]
+    fn an_unknown_top_level_key_is_refused_with_its_position() {
+        let text = RegistrationFile::new(&sample_transform(), 1.0)
+            .to_json()
+            .unwrap();
+        let misspelt = text.replacen("\"scale\"", "\"colour\": \"red\",\n  \"scale\"", 1);
+        let line = 1 + misspelt[..misspelt.find("colour").unwrap()]
+            .matches('\n')
+            .count();
+        match RegistrationFile::from_json(&misspelt).unwrap_err() {
+            RegistrationFileError::UnknownField {
+                key,
+                line: at,
+                column,
+            } => {
+                assert_eq!(key, "colour");
+                assert_eq!(at, line);
+                // Just after the name: two spaces of indentation, the quoted name.
+                assert_eq!(column, 2 + "\"colour\"".len(), "{misspelt}");
+            }
+            other => panic!("{other:?}"),
+        }
+        let message = RegistrationFile::from_json(&misspelt)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            message.starts_with(&format!("line {line}, column 10: unknown field \"colour\"")),
+            "{message}"
+        );
+        // A key nested in a report field is the writer's and is not checked.
+        let nested = text.replacen(
+            "\"scale\"",
+            "\"diagnostics\": {\"anything\": 1},\n  \"scale\"",
+            1,
+        );
+        assert!(RegistrationFile::from_json(&nested).is_ok());
+        // Every report field framereg writes reads back.
+        for key in REPORT_FIELDS {
+            let with = text.replacen("\"scale\"", &format!("\"{key}\": null,\n  \"scale\""), 1);
+            assert!(RegistrationFile::from_json(&with).is_ok(), "{key}");
+        }
+    }
+
+    #[test]
+    fn a_newer_version_is_refused_for_its_version_not_its_new_keys() {
+        let text = "{\"schema\": \"framereg-registration\", \"version\": 2, \"new_field\": 1, \
+                    \"target_from_source\": {\"rotation\": [[1,0,0],[0,1,0],[0,0,1]], \"translation\": [0,0,0]}}";
+        assert!(matches!(
+            RegistrationFile::from_json(text),
+            Err(RegistrationFileError::UnsupportedVersion { found: 2, .. })
+        ));
+    }
+
+    #[test]
+    fn a_report_field_no_reader_knows_is_refused_on_writing() {
+        let file = RegistrationFile::new(&Isometry3::identity(), 1.0);
+        assert!(matches!(
+            file.clone().with_report(&serde_json::json!({ "colour": 1 })),
+            Err(RegistrationFileError::UnknownField { ref key, line: 0, .. }) if key == "colour"
+        ));
+        let mut built = file;
+        built.report.insert("colour".into(), serde_json::json!(1));
+        assert!(matches!(
+            built.to_json(),
+            Err(RegistrationFileError::UnknownField { .. })
         ));
     }
 }
