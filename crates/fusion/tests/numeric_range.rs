@@ -88,3 +88,52 @@ fn two_weights_of_1e308_are_not_the_identity() {
         assert!((mean.spread.rms_translation - unit.spread.rms_translation).abs() < 1e-9);
     }
 }
+
+/// Covariance fusion multiplied each information matrix by its raw weight:
+/// weights near 1e308 overflowed the sum ("not positive definite"). The
+/// weights are scaled by a power of two and the fused covariance scaled back:
+/// the same mean, and the covariance of unit weights divided by the weight.
+#[test]
+fn covariance_fusion_with_weights_near_the_top_of_the_range() {
+    let fusion = average::create("covariance", &[]).unwrap();
+    // Variances of 0.1: information of 10, so that weights of 1e308 overflowed
+    // the sum (3e309) without the scaling; the fused covariance, 3e-310, is a
+    // subnormal number that still holds 45 bits.
+    let with_covariance = |factor: f64| -> Vec<Sample> {
+        samples(factor)
+            .into_iter()
+            .map(|s| {
+                let mut covariance = nalgebra::Matrix6::<f64>::identity() * 0.1;
+                covariance[(0, 4)] = 0.01;
+                covariance[(4, 0)] = 0.01;
+                s.with_covariance(covariance)
+            })
+            .collect()
+    };
+    // (Translations of 1e100 with standard deviations of 0.3 are a singular
+    // system whatever the weights: the rotation–translation coupling of the
+    // SE(3) Jacobians is 1e100 times the rotation's own information.)
+    for factor in [1e-100, 1e-3, 1.0] {
+        let inputs = with_covariance(factor);
+        let unit = fusion
+            .average(&inputs, Some(&[1.0; 3]))
+            .unwrap_or_else(|e| panic!("unit weights at {factor:e}: {e}"));
+        let unit_covariance = unit.covariance.unwrap();
+        for weight in [1e300, 1e308, f64::MAX] {
+            let mean = fusion
+                .average(&inputs, Some(&[weight; 3]))
+                .unwrap_or_else(|e| panic!("{weight:e} at {factor:e}: {e}"));
+            assert_mean(&inputs, Some(&[weight; 3]), factor, fusion.as_ref());
+            let covariance = mean.covariance.unwrap();
+            assert!(covariance.iter().all(|c| c.is_finite()));
+            let relative = (covariance * weight - unit_covariance).norm() / unit_covariance.norm();
+            assert!(relative < 1e-12, "{weight:e} at {factor:e}: {relative:e}");
+        }
+        // One weight of 1e308 among ones: the heavy sample's information dominates.
+        let mean = fusion.average(&inputs, Some(&[1.0, 1e308, 1.0])).unwrap();
+        let t = mean.target_from_source.translation.vector;
+        let expected = Vector3::new(200.0, 50.0, -20.0) * factor;
+        assert!((t - expected).norm() / expected.norm() < 1e-12, "{t:?}");
+        assert!(mean.covariance.unwrap().iter().all(|c| c.is_finite()));
+    }
+}

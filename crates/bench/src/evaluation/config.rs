@@ -299,11 +299,19 @@ impl StudyConfig {
     /// # Errors
     /// [`EvaluationError::Config`] with serde_json's line and column.
     pub fn from_json(text: &str, source_name: &str) -> Result<Self, EvaluationError> {
-        let config: Self = serde_json::from_str(text).map_err(|error| EvaluationError::Config {
-            source_name: source_name.to_string(),
-            line: Some(error.line()),
-            column: Some(error.column()),
-            message: error.to_string(),
+        let config: Self = serde_json::from_str(text).map_err(|error| {
+            // serde_json appends the position, which the fields already carry.
+            let message = error.to_string();
+            let suffix = format!(" at line {} column {}", error.line(), error.column());
+            EvaluationError::Config {
+                source_name: source_name.to_string(),
+                line: Some(error.line()),
+                column: Some(error.column()),
+                message: message
+                    .strip_suffix(&suffix)
+                    .unwrap_or(&message)
+                    .to_string(),
+            }
         })?;
         config.check(source_name)
     }
@@ -384,6 +392,43 @@ mod tests {
             .to_string();
         assert!(
             message.contains("colour") && message.contains("line 4"),
+            "{message}"
+        );
+    }
+
+    /// Issue 17: unknown keys are refused, in a method and at the top level,
+    /// in JSON as in TOML, naming the key with its line and column.
+    #[test]
+    fn unknown_keys_are_refused_naming_the_key_and_where() {
+        let json = "{\"method\": [\n  {\"kind\": \"estimator\", \"name\": \"kabsch\",\n   \"colour\": 1}\n]}";
+        match StudyConfig::from_json(json, "m.json").unwrap_err() {
+            EvaluationError::Config {
+                line,
+                column,
+                message,
+                ..
+            } => {
+                assert_eq!(line, Some(3));
+                // The end of the key: three spaces, then `"colour"`.
+                assert_eq!(column, Some(11));
+                assert!(message.contains("unknown field `colour`"), "{message}");
+            }
+            other => panic!("{other}"),
+        }
+        let top = "{\"method\": [{\"kind\": \"estimator\", \"name\": \"kabsch\"}],\n \"seed\": 3}";
+        let message = StudyConfig::from_json(top, "m.json")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            message.contains("seed") && message.contains("line 2"),
+            "{message}"
+        );
+        let toml_top = "seed = 3\n[[method]]\nkind = \"estimator\"\nname = \"kabsch\"\n";
+        let message = StudyConfig::from_toml(toml_top, "m.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            message.contains("seed") && message.contains("line 1"),
             "{message}"
         );
     }

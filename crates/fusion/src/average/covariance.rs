@@ -97,6 +97,21 @@ impl Averager for CovarianceFusion {
         for &index in &prepared.indices {
             information.push(checked_information(samples[index].covariance, index)?);
         }
+        // The weights multiply the information matrices: weights near 1e308
+        // would overflow their sum, so they enter multiplied by the power of two
+        // `c` that brings the largest near 1, and the fused covariance is
+        // multiplied back by `c` (`(Σ wₖ Iₖ)⁻¹ = c (Σ c wₖ Iₖ)⁻¹`, exact; the
+        // step `H⁻¹ g` does not change).
+        let weight_scale = super::prepared::weight_scale(Some(&prepared.raw_weights));
+        let scaled_weights: Vec<f64> = prepared
+            .raw_weights
+            .iter()
+            .map(|w| w * weight_scale)
+            .collect();
+        let step_at = |estimate: &Isometry3| {
+            gauss_newton_step(&prepared, &information, &scaled_weights, estimate)
+                .map(|(step, covariance)| (step, covariance * weight_scale))
+        };
         let mut estimate: Isometry3 = chordal_mean(&prepared, Self::NAME)?.target_from_source;
         let scale = prepared.geometric_scale();
         let length = prepared.length_scale();
@@ -104,7 +119,7 @@ impl Averager for CovarianceFusion {
         let mut last_step = f64::INFINITY;
         let mut fused = Matrix6::identity();
         for iteration in 1..=self.convergence.max_iterations {
-            let (step, covariance) = gauss_newton_step(&prepared, &information, &estimate)?;
+            let (step, covariance) = step_at(&estimate)?;
             fused = covariance;
             estimate = se3_exp(&step) * estimate;
             let (rotation_step, translation_step) =
@@ -112,7 +127,7 @@ impl Averager for CovarianceFusion {
             last_step = rotation_step.max(translation_step / length);
             if rotation_step < tolerance && translation_step < tolerance * length {
                 // The covariance at the optimum (the last step moved it by < tolerance).
-                let (_, covariance) = gauss_newton_step(&prepared, &information, &estimate)?;
+                let (_, covariance) = step_at(&estimate)?;
                 let mut average = prepared.finish(Self::NAME, estimate, scale, iteration);
                 average.covariance = Some(covariance);
                 return Ok(average);
@@ -130,21 +145,18 @@ impl Averager for CovarianceFusion {
     }
 }
 
-/// One Gauss–Newton step `ε` at `estimate`, and the covariance `(Σ wₖ Gₖᵀ Σₖ⁻¹ Gₖ)⁻¹`.
+/// One Gauss–Newton step `ε` at `estimate`, and the covariance `(Σ wₖ Gₖᵀ Σₖ⁻¹ Gₖ)⁻¹`
+/// for the weights `wₖ` given (one per kept sample).
 fn gauss_newton_step(
     prepared: &Prepared,
     information: &[Matrix6],
+    weights: &[f64],
     estimate: &Isometry3,
 ) -> Result<(Vector6, Matrix6), FusionError> {
     let inverse = estimate.inverse();
     let mut hessian = Matrix6::zeros();
     let mut gradient = Vector6::zeros();
-    for ((t, info), w) in prepared
-        .transforms
-        .iter()
-        .zip(information)
-        .zip(&prepared.raw_weights)
-    {
+    for ((t, info), w) in prepared.transforms.iter().zip(information).zip(weights) {
         let e = se3_log(&(t * inverse));
         let g = se3_left_jacobian_inverse(&(-e));
         let gt_info = g.transpose() * info * *w;
