@@ -163,6 +163,26 @@ impl Cop {
     }
 }
 
+/// The largest force (newtons) a contact point is computed from. The fit
+/// takes `|F|²` (the line of action), 2×2 determinants of the point's
+/// covariance (about `(σ/|F|)⁴`) and sums of information matrices (about
+/// `|F|²/σ²`): up to 1e50 N every one stays a normal number for any noise from
+/// 1e-50 N to 1e50 N, and no sensor measures a millionth of it. (At 1e100 N
+/// the determinants underflowed and the point came out NaN; at 1e300 N the
+/// force's norm overflowed and the check reported "0.00° from the plate".) A
+/// larger force is [`AcquireError::ForceOutOfRange`].
+pub const MAX_FORCE: f64 = 1e50;
+
+/// `|v|` without overflow or underflow for any finite `v`: the norm of `v`
+/// divided by its largest component, times that component.
+fn scaled_norm(v: &Vector3) -> f64 {
+    let largest = v.amax();
+    if largest == 0.0 || !largest.is_finite() {
+        return largest;
+    }
+    (v / largest).norm() * largest
+}
+
 /// Locates the contact point of single wrenches on a known plane.
 ///
 /// Defaults: [`CopMethod::KnownCoordinate`] (Eqs 14–15), [`ForceSense::OnPlate`],
@@ -308,8 +328,9 @@ impl CopSolver {
     ///
     /// # Errors
     ///
-    /// [`AcquireError::NonFinite`], [`AcquireError::ForceTooSmall`],
-    /// [`AcquireError::NotPressing`], [`AcquireError::ForceNearlyParallel`].
+    /// [`AcquireError::NonFinite`], [`AcquireError::ForceOutOfRange`],
+    /// [`AcquireError::ForceTooSmall`], [`AcquireError::NotPressing`],
+    /// [`AcquireError::ForceNearlyParallel`].
     pub fn check(&self, wrench: &Wrench) -> Result<(f64, f64), AcquireError> {
         if !wrench.force.iter().all(|c| c.is_finite()) {
             return Err(AcquireError::NonFinite {
@@ -323,8 +344,14 @@ impl CopSolver {
                 index: 0,
             });
         }
-        let force = wrench.force.norm();
-        // `|F|` is finite here (checked above), so a plain comparison is total.
+        // `|F|` is finite for any finite force here, so the comparisons are total.
+        let force = scaled_norm(&wrench.force);
+        if force > MAX_FORCE {
+            return Err(AcquireError::ForceOutOfRange {
+                force,
+                max_force: MAX_FORCE,
+            });
+        }
         if force < self.min_force {
             return Err(AcquireError::ForceTooSmall {
                 force,

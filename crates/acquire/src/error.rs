@@ -324,6 +324,23 @@ pub enum AcquireError {
         min_force: f64,
     },
 
+    /// The force is beyond the range the contact fit computes in
+    /// ([`MAX_FORCE`](crate::cop::MAX_FORCE)): its squares, and the
+    /// information `|F|²/σ²` the fit sums, would underflow or overflow. No force
+    /// plate measures such a force; the column is most likely not in newtons.
+    #[error(
+        "force {} N is beyond the {} N the contact fit computes in (its squares and the \
+         information it sums would not be finite numbers): is the force column in newtons?",
+        framereg_core::quote::number(*force),
+        framereg_core::quote::number(*max_force)
+    )]
+    ForceOutOfRange {
+        /// `|F|`, newtons.
+        force: f64,
+        /// The limit, newtons.
+        max_force: f64,
+    },
+
     /// The force pulls away from the plate instead of pressing into it.
     #[error(
         "the force does not press into the plate (normal component {normal_force:.3} N); \

@@ -86,6 +86,8 @@ impl CopEstimator {
                     rejected.oblique += 1;
                     oblique_angles.push(angle_deg);
                 }
+                // Not a weak reading: the whole contact is out of range.
+                Err(error @ AcquireError::ForceOutOfRange { .. }) => return Err(error),
                 Err(_) => {
                     rejected.weak += 1;
                     weak_forces.push(sample.wrench.force.norm());
