@@ -186,6 +186,43 @@ fn weights_of_any_scale_register_exactly() {
     }
 }
 
+/// `ransac` and `gnc` found no consensus at spreads far from 1 (their shape
+/// test of minimal samples overflowed beyond about 1e75), and one weight of
+/// 1e300 among ones made `ransac` and `irls` call the points coincident.
+#[test]
+fn robust_methods_register_exactly_over_the_range() {
+    let scratch = Scratch::new("cli-range", "robust");
+    for factor in [1e-150, 1e-50, 1e100, 1e150] {
+        for method in ["ransac", "gnc", "irls"] {
+            assert_registers_exactly(&scratch, &scaled_csv(factor, None), method, factor);
+        }
+    }
+    let one_heavy = [1.0, 1.0, 1e300, 1.0, 1.0];
+    for method in ["ransac", "gnc", "irls"] {
+        assert_registers_exactly(&scratch, &scaled_csv(1.0, Some(&one_heavy)), method, 1.0);
+    }
+}
+
+/// A registration file with a misspelt field was read with the field dropped
+/// in silence; now it is refused, naming the field, its line and column.
+#[test]
+fn a_registration_file_with_an_unknown_field_is_refused_where_it_stands() {
+    let scratch = Scratch::new("cli-range", "unknown-field");
+    let good = registration_json([100.0, 0.0, 0.0], 1.0);
+    let a = scratch.write("a.json", &good);
+    let misspelt = good.replacen("\"scale\"", "\n  \"scales\": 2.0,\n  \"scale\"", 1);
+    let b = scratch.write("b.json", &misspelt);
+    let output = framereg(&["average", p(&a), p(&b), "--json"]);
+    assert!(!output.status.success(), "{}", stdout(&output));
+    assert!(stdout(&output).is_empty());
+    let message = stderr(&output);
+    assert!(
+        message.contains("b.json") && message.contains("unknown field `scales`"),
+        "{message}"
+    );
+    assert!(message.contains("line 2, column 10"), "{message}");
+}
+
 /// A registration file with a rotation about z and the given translation and scale.
 fn registration_json(translation: [f64; 3], scale: f64) -> String {
     format!(

@@ -164,26 +164,36 @@ pub fn run(args: &RegisterArgs) -> Result<(), CliError> {
     if let Some(message) = extent_warning(unit, &input.pairs) {
         warnings.push(message);
     }
-    let file = registration_file(
-        &registration,
-        &input,
-        unit,
-        diagnostics_json(&registration, &warnings)?,
-    )?;
-    let json = render(&with_fit_covariance(
-        file,
-        &registration,
-        &input.pairs,
-        input.weights.as_deref(),
-    ))?;
-    if let Some(path) = &args.output {
-        write_atomically(path, json.as_bytes())?;
+    // The registration file is built only when it is written: for 10⁶ pairs its
+    // JSON tree and text are tens of megabytes (RELIABILITY.md, memory).
+    if args.json || args.output.is_some() {
+        let file = registration_file(
+            &registration,
+            &input,
+            unit,
+            diagnostics_json(&registration, &warnings)?,
+        )?;
+        let json = render(&with_fit_covariance(
+            file,
+            &registration,
+            &input.pairs,
+            input.weights.as_deref(),
+        ))?;
+        if let Some(path) = &args.output {
+            write_atomically(path, json.as_bytes())?;
+        }
+        if args.json && args.output.is_none() {
+            print(&json)?;
+        }
+    } else {
+        // The same checks of the map as when it is written (a finite, proper
+        // transform and scale), without the report.
+        RegistrationFile::new(&registration.target_from_source, registration.scale)
+            .validate()
+            .map_err(|e| CliError::Failed(format!("cannot write the registration file: {e}")))?;
     }
     if args.json {
         report_warnings(&warnings, None);
-        if args.output.is_none() {
-            print(&json)?;
-        }
     } else {
         let mut report = readable_report(&registration, &input, unit);
         report_warnings(&warnings, Some(&mut report));

@@ -329,8 +329,8 @@ pub enum AcquireError {
     /// information `|F|²/σ²` the fit sums, would underflow or overflow. No force
     /// plate measures such a force; the column is most likely not in newtons.
     #[error(
-        "force {} N is beyond the {} N the contact fit computes in (its squares and the \
-         information it sums would not be finite numbers): is the force column in newtons?",
+        "force {} N is beyond the {} N the contact fit computes in (beyond it the point \
+         and its covariance may come out not finite): is the force column in newtons?",
         framereg_core::quote::number(*force),
         framereg_core::quote::number(*max_force)
     )]

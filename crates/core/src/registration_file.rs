@@ -196,11 +196,10 @@ pub enum RegistrationFileError {
     /// A top-level field that neither the schema nor framereg's writers define
     /// ([`REPORT_FIELDS`]), e.g. a misspelt `covariance`.
     #[error(
-        "{}unknown field {}: a registration file holds {}, and the report fields {}",
+        "{}unknown field `{}` (a registration file holds the schema's fields and the \
+         report fields framereg writes, nothing else)",
         position(*line, *column),
-        crate::quote::field(key),
-        RESERVED_FIELDS.join(", "),
-        REPORT_FIELDS.join(", ")
+        crate::quote::name(key)
     )]
     UnknownField {
         /// The field's name.
@@ -1080,7 +1079,7 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(
-            message.starts_with(&format!("line {line}, column 10: unknown field \"colour\"")),
+            message.starts_with(&format!("line {line}, column 10: unknown field `colour`")),
             "{message}"
         );
         // A key nested in a report field is the writer's and is not checked.
