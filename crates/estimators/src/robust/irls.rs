@@ -20,7 +20,7 @@
 //! median scale the scale follows the fit and convergence is observed, not
 //! guaranteed. Not converging within [`IrlsParams::max_iterations`] is
 //! [`RegistrationError::NotConverged`] with the last estimate inside. The input
-//! is checked with [`Diagnostics::prefit_robust`]: a few far points that make the
+//! is checked with [`Diagnostics::prefit_robust`](framereg_core::Diagnostics::prefit_robust): a few far points that make the
 //! set look collinear are a warning, and get rejected.
 //!
 //! Convex kernels (Huber, L1) have one minimum; redescending ones (Cauchy,

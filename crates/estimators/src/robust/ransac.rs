@@ -10,7 +10,7 @@
 //!    `robust_scale` (σ: the data's, or the median inlier residual's over
 //!    1.538 when the threshold was given).
 //! 1. **Check the input** like every estimator: [`Problem::validate`] and
-//!    [`Diagnostics::prefit_robust`] on all pairs (collinear data is an error, not a
+//!    [`Diagnostics::prefit_robust`](framereg_core::Diagnostics::prefit_robust) on all pairs (collinear data is an error, not a
 //!    consensus problem; a set that looks collinear only because of a few far
 //!    points, a blunder such as a coordinate typed as 1e9, is a warning, and
 //!    consensus rejects them).
