@@ -15,9 +15,10 @@
 //!   bits.
 //!
 //! Either way a key that is neither read nor one framereg writes beside the map
-//! ([`REPORT_KEYS`]) is refused by name (issue 17), at the top and inside
+//! ([`is_report_key`]) is refused by name (issue 17), at the top and inside
 //! `target_from_source`.
 
+use framereg_core::registration_file::REPORT_FIELDS;
 use framereg_core::{Isometry3, RegistrationFile, RegistrationFileError, RigidTransform};
 use serde::Deserialize;
 
@@ -103,68 +104,34 @@ impl<'de> Deserialize<'de> for TransformLayout {
     }
 }
 
-/// The keys a sample file may hold beside the ones it reads: what framereg
-/// writes beside the map in a registration file (`register`'s and `average`'s
+/// Whether `key` is one a sample file may hold beside the ones it reads: what
+/// framereg writes beside the map in a registration file (`register`'s and `average`'s
 /// reports), in a serialised `Registration` and in an [`Average`](super::Average)
 /// (whose fields are read back as a sample). Any other key is refused by name
 /// (issue 17: a misspelt `scale` or `covariance` must not pass unnoticed).
-pub(crate) const REPORT_KEYS: [&str; 19] = [
-    // register -o / register --json
-    "n_pairs",
-    "rms",
-    "max_residual",
-    "residual_stats",
-    "residuals",
-    "names",
-    "inliers",
-    "weights",
-    "diagnostics",
-    // average -o
-    "n_inputs",
-    "inputs",
-    "iterations",
-    "spread",
-    "element_wise",
-    "extra",
-    // a serialised framereg_core::Registration
-    "report",
-    // an Average
-    "warnings",
-    // the schema's own fields a sample does not use
-    "method",
-    "unit",
-];
+pub(crate) fn is_report_key(key: &str) -> bool {
+    // register's and average's reports, as the registration file lists them
+    REPORT_FIELDS.contains(&key)
+        // a serialised framereg_core::Registration, and an Average
+        || SAMPLE_EXTRA_KEYS.contains(&key)
+}
+
+/// What a sample may hold beyond a registration file's report fields: a
+/// serialised `Registration`'s `report`, an `Average`'s `warnings`, and the
+/// schema's own fields that a sample does not use.
+const SAMPLE_EXTRA_KEYS: [&str; 4] = ["report", "warnings", "method", "unit"];
 
 /// Every key a sample file may hold, for the error message.
-const KNOWN_KEYS: [&str; 24] = [
-    "target_from_source",
-    "scale",
-    "n_pairs",
-    "rms",
-    "max_residual",
-    "residual_stats",
-    "residuals",
-    "names",
-    "inliers",
-    "weights",
-    "diagnostics",
-    "n_inputs",
-    "inputs",
-    "iterations",
-    "spread",
-    "element_wise",
-    "extra",
-    "report",
-    "warnings",
-    "method",
-    "unit",
-    "schema",
-    "version",
-    "covariance",
-];
+static KNOWN_KEYS: std::sync::LazyLock<Vec<&'static str>> = std::sync::LazyLock::new(|| {
+    let mut keys = vec!["target_from_source", "scale"];
+    keys.extend(REPORT_FIELDS);
+    keys.extend(SAMPLE_EXTRA_KEYS);
+    keys.extend(["schema", "version", "covariance"]);
+    keys
+});
 
 /// The fields a sample reads; the other known keys (a registration's report,
-/// [`REPORT_KEYS`]) are skipped, and any other key is refused by name.
+/// [`is_report_key`]) are skipped, and any other key is refused by name.
 #[derive(Deserialize)]
 pub(crate) struct SampleFields {
     #[serde(default)]
@@ -176,7 +143,7 @@ pub(crate) struct SampleFields {
     scale: f64,
     #[serde(default, with = "super::covariance_serde")]
     covariance: Option<Matrix6>,
-    /// The other keys, checked against [`REPORT_KEYS`].
+    /// The other keys, checked against [`is_report_key`].
     #[serde(flatten)]
     others: std::collections::BTreeMap<String, serde::de::IgnoredAny>,
 }
@@ -187,7 +154,7 @@ impl SampleFields {
         self.others
             .keys()
             .map(String::as_str)
-            .find(|key| !REPORT_KEYS.contains(key))
+            .find(|key| !is_report_key(key))
     }
 }
 
