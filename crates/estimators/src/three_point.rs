@@ -300,20 +300,22 @@ impl Estimator for ThreePoint {
         3
     }
 
-    /// Validates the problem, runs the pre-fit diagnostics on all pairs, picks the
-    /// triple, checks that it is a proper triangle in both frames, solves Eqs 1–11
-    /// on it and takes the residuals over all pairs.
-    ///
-    /// # Errors
-    /// Those of [`Problem::validate`] and
-    /// [`Diagnostics::prefit`](framereg_core::Diagnostics::prefit), and
-    /// [`RegistrationError::Degenerate`] naming the frame and the triple's pairs
-    /// when the chosen triple is coincident or collinear even though the whole set
-    /// is not.
     fn unit_free(&self) -> bool {
         true
     }
 
+    /// The cheap fit: validates the problem, picks the triple, checks that it is
+    /// a proper triangle in both frames and solves Eqs 1–11 on it. With more
+    /// than three usable pairs it also reports whether a least-squares fit of
+    /// all of them wants a reflection (a mirrored frame). The pre-fit
+    /// diagnostics and the residuals over all pairs are `estimate`'s.
+    ///
+    /// # Errors
+    /// Those of [`Problem::validate`], [`RegistrationError::TooFewPairs`] when
+    /// fewer than three pairs have positive weight, and
+    /// [`RegistrationError::Degenerate`] naming the frame and the triple's pairs
+    /// when the chosen triple is coincident or collinear even though the whole set
+    /// is not.
     fn fit(&self, problem: &Problem<'_>) -> Result<Fit, RegistrationError> {
         fit_in_scaled_coordinates(problem, self.min_pairs(), true, |problem| {
             problem.validate(self.min_pairs())?;
