@@ -14,6 +14,7 @@
 //! "Rotation averaging", IJCV 103, 2013, §5; Moakher, SIAM J. Matrix Anal. Appl.
 //! 24(1), 2002; Kabsch 1976 for the same fix in point registration).
 
+use framereg_core::scaling::{COMFORTABLE, power_of_two_reciprocal};
 use framereg_core::{Matrix3, UnitQuaternion};
 use serde::{Deserialize, Serialize};
 
@@ -65,18 +66,37 @@ pub fn nearest_rotation(m: &Matrix3) -> Option<Projection> {
     if !m.iter().all(|v| v.is_finite()) {
         return None;
     }
-    let mut svd = m.svd(true, true);
+    // The polar factor of c·M is that of M for any c > 0. A matrix whose
+    // largest entry is far from 1 is decomposed as 2^k·M, with k bringing that
+    // entry near 1 (exact), so that the SVD's sums of squares neither overflow
+    // nor underflow: a finite matrix near 1e308 had given NaN singular values
+    // and a panic in nalgebra's sort (found by fuzzing the averagers). Within
+    // the comfortable range nothing is scaled and the bits are as before.
+    let largest = m.amax();
+    let (to_scaled, from_scaled) = if largest > 0.0 && !COMFORTABLE.contains(&largest) {
+        let factor = power_of_two_reciprocal(largest);
+        (factor, 1.0 / factor)
+    } else {
+        (1.0, 1.0)
+    };
+    let scaled = m * to_scaled;
+    let mut svd = scaled.svd(true, true);
+    if !svd.singular_values.iter().all(|s| s.is_finite()) {
+        return None;
+    }
     svd.sort_by_singular_values();
     let u = svd.u?;
     let v_t = svd.v_t?;
-    let s = svd.singular_values;
+    let s = svd.singular_values * from_scaled;
     let d = (u * v_t).determinant();
     let fix = Matrix3::from_diagonal(&[1.0, 1.0, d.signum()].into());
     let r = u * fix * v_t;
     Some(Projection {
         rotation: rotation_from_matrix(&r),
         singular_values: [s[0], s[1], s[2]],
-        determinant: m.determinant(),
+        // Its sign is what the projection's uniqueness reads; taken on the
+        // scaled matrix it overflows to ±∞ at worst, never to NaN.
+        determinant: scaled.determinant() * from_scaled.powi(3),
     })
 }
 
@@ -92,6 +112,50 @@ pub(crate) fn rotation_from_matrix(r: &Matrix3) -> UnitQuaternion {
 mod tests {
     use super::*;
     use framereg_core::Vector3;
+
+    #[test]
+    fn a_finite_matrix_near_the_top_or_bottom_of_the_range_projects_without_panic() {
+        // Found by fuzzing the averagers: nalgebra's SVD of a finite matrix near
+        // 1e308 gave NaN singular values, and its sort panicked.
+        let r = UnitQuaternion::from_scaled_axis(Vector3::new(0.3, -0.2, 0.9));
+        // A subnormal matrix keeps only about 14 bits of each entry, so its
+        // rotation is recovered to about 1e-4 rad; the others to rounding.
+        for (size, tolerance) in [
+            (1e308, 1e-12),
+            (1.7e308, 1e-12),
+            (1e-300, 1e-12),
+            (5e-320, 1e-3),
+        ] {
+            let m = r.to_rotation_matrix().into_inner() * size;
+            let projection = nearest_rotation(&m).expect("a finite matrix projects");
+            assert!(
+                projection.rotation.angle_to(&r) < tolerance,
+                "size {size:e}"
+            );
+            let matrix = projection.rotation.to_rotation_matrix().into_inner();
+            assert!((matrix.transpose() * matrix - Matrix3::identity()).norm() < 1e-14);
+            assert!((matrix.determinant() - 1.0).abs() < 1e-14);
+            // det M itself underflows to 0 at 1e-300 (as it did before), but is
+            // never negative or NaN for a rotation.
+            assert!(projection.determinant >= 0.0, "size {size:e}");
+        }
+        // Entries at the very top of the range, of both signs.
+        let extreme = Matrix3::new(
+            f64::MAX,
+            -f64::MAX,
+            0.0,
+            f64::MAX,
+            f64::MAX,
+            0.0,
+            0.0,
+            0.0,
+            f64::MAX,
+        );
+        let projection = nearest_rotation(&extreme).expect("a finite matrix projects");
+        let matrix = projection.rotation.to_rotation_matrix().into_inner();
+        assert!((matrix.determinant() - 1.0).abs() < 1e-14);
+        assert!(!projection.determinant.is_nan());
+    }
 
     #[test]
     fn projection_of_a_rotation_is_itself() {
