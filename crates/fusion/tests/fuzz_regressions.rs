@@ -85,3 +85,26 @@ fn workspace_mean_of_subnormal_scales_is_positive_or_an_error() {
         }
     }
 }
+
+/// Two registrations of scale 1e300 a quarter turn apart, over a work volume
+/// 1e300 from the origin: the workspace mean's translation `b + (A − sR) c`
+/// overflowed to infinity and was returned as a result (found by fuzzing the
+/// averagers, crash-cb871c2e). It is a typed error now, or a finite mean.
+#[test]
+fn workspace_mean_whose_translation_overflows_is_an_error_not_infinite() {
+    let quarter_turn = UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 0.0, 1.5707963267948966));
+    let samples = [
+        Sample::new(Isometry3::identity()).with_scale(1e300),
+        Sample::new(Isometry3::from_parts(Vector3::zeros().into(), quarter_turn)).with_scale(1e300),
+    ];
+    let center = Point3::new(1e300, 1e300, 0.0);
+    let size = Vector3::new(1.0, 1.0, 1.0);
+    let workspace = Workspace::from_box(center - size / 2.0, center + size / 2.0);
+    match WorkspaceMean::new(workspace).average(&samples, None) {
+        Ok(mean) => {
+            let t = mean.target_from_source.translation.vector;
+            assert!(t.iter().all(|c| c.is_finite()), "a non-finite mean: {t:?}");
+        }
+        Err(error) => assert!(error.to_string().contains("workspace mean"), "{error}"),
+    }
+}

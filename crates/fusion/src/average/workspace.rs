@@ -287,6 +287,20 @@ impl Averager for WorkspaceMean {
             });
         }
         let t = b + (a - r * scale) * c;
+        // Finite inputs whose products overflow (translations or scales near
+        // the top of the range, a work volume far from the origin) can give an
+        // infinite translation (found by fuzzing): a typed error, never a
+        // non-finite mean.
+        if !t.iter().all(|v| v.is_finite()) {
+            return Err(FusionError::Singular {
+                what: "workspace mean".into(),
+                reason: format!(
+                    "its translation overflows ({:e}, {:e}, {:e}): the inputs' translations, \
+                     scales or work volume are too large to combine",
+                    t.x, t.y, t.z
+                ),
+            });
+        }
         let mean = Isometry3::from_parts(Translation3::from(t), projection.rotation);
 
         // Σₖ ŵₖ E‖(L − Lₖ) x + (t − tₖ)‖² with E over (c, S):
