@@ -92,7 +92,8 @@ fn workspace_mean_of_subnormal_scales_is_positive_or_an_error() {
 /// averagers, crash-cb871c2e). It is a typed error now, or a finite mean.
 #[test]
 fn workspace_mean_whose_translation_overflows_is_an_error_not_infinite() {
-    let quarter_turn = UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 0.0, 1.5707963267948966));
+    let quarter_turn =
+        UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 0.0, std::f64::consts::FRAC_PI_2));
     let samples = [
         Sample::new(Isometry3::identity()).with_scale(1e300),
         Sample::new(Isometry3::from_parts(Vector3::zeros().into(), quarter_turn)).with_scale(1e300),
